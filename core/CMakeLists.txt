@@ -1,0 +1,11 @@
+# core: the DEM engine. Eigen and GSL only; never MPI, HDF5 or YAML (DESIGN.md).
+add_library(sgf_core STATIC
+  ContactList.cc
+  Engine.cc
+  IsotropicCompression.cc
+  PeriodicCell.cc
+  RandomPacking.cc
+  RandomStream.cc
+)
+target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sgf_core PUBLIC sgf_options Eigen3::Eigen GSL::gsl)

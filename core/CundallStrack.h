@@ -1,0 +1,86 @@
+#pragma once
+// The reference contact law: Cundall–Strack with rolling (and optional twisting) resistance,
+// METHOD.md §2. Sign conventions: n points from particle i to particle j; the force and moments
+// computed here act on j, and their opposites on i. Forces in N, moments in N·m, stiffness in N/m
+// (rolling and twisting stiffness in N·m/rad).
+//
+//   k_i = 2·k·σ0·r_i²  (pressure-scaled law, k in 1/m)    or    k_i = 2·E·r_i  (Young's-modulus law)
+//   k_n = k_i·k_j/(k_i + k_j)  (series)                   or    2·k_i·k_j/(k_i + k_j)  (harmonic mean)
+//   F_n = k_n·u_n,  u_n = r_i + r_j − |l| > 0            (repulsive only)
+//   k_t = υ·k_n;   F_s ← rotate(F_s) − k_t·Δu_s;          |F_s| ≤ F_n·tan μ
+//   k_r = α_r·k_t·r_i·r_j;   M_r ← rotate(M_r) − k_r·Δθ_r; |M_r| ≤ η_r·F_n·min(r_i, r_j)
+//   k_tw = α_tw·k_t·r_i·r_j;  M_tw ← M_tw − k_tw·Δθ_tw;    |M_tw| ≤ η_tw·F_n·min(r_i, r_j)
+//
+// "rotate" carries a stored tangential vector into the current contact plane: the normal component is
+// removed and the length kept, so a spinning pair neither creates nor destroys stored elastic energy.
+#include <algorithm>
+#include <cmath>
+
+#include "Vec.h"
+
+namespace sgf {
+
+enum class StiffnessLaw { PressureScaled, Young };
+enum class StiffnessCombination { Series, HarmonicMean };
+
+struct ContactParams {
+  StiffnessLaw law = StiffnessLaw::PressureScaled;
+  double k = 2e7;             // [1/m] pressure-scaled stiffness coefficient
+  double sigma0 = 1e5;        // [Pa] the confining pressure entering k_i
+  double youngModulus = 2e8;  // [Pa] for the Young's-modulus law
+  StiffnessCombination combination = StiffnessCombination::Series;
+  double shearRatio = 0.2;    // υ = k_t / k_n
+  double frictionDeg = 15;    // μ [degrees]
+  bool rolling = true;
+  double alphaR = 3;          // α_r, rolling stiffness coefficient
+  double etaR = 0.1;          // η_r, rolling moment cap coefficient
+  bool twisting = false;
+  double alphaTw = 1;         // α_tw, twisting stiffness coefficient
+  double etaTw = 0.1;         // η_tw, twisting moment cap coefficient
+};
+
+/// Per-particle spring k_i [N/m] of radius r [m].
+inline double particleStiffness(const ContactParams& p, double r) {
+  return p.law == StiffnessLaw::PressureScaled ? 2.0 * p.k * p.sigma0 * r * r : 2.0 * p.youngModulus * r;
+}
+
+/// Carries a stored tangential vector into the plane normal to n, keeping its length.
+inline void rotateIntoPlane(Vec3& t, const Vec3& n) {
+  const double before = t.squaredNorm();
+  if (before == 0) return;
+  t -= t.dot(n) * n;
+  const double after = t.squaredNorm();
+  if (after > 0) t *= std::sqrt(before / after);
+}
+
+/// Per-step constants of the law, derived once from ContactParams.
+struct CundallStrackConstants {
+  double stiffnessFactor;  // 1 (series) or 2 (harmonic mean)
+  double shearRatio, tanFriction, alphaR, etaR, alphaTw, etaTw;
+
+  explicit CundallStrackConstants(const ContactParams& p)
+      : stiffnessFactor(p.combination == StiffnessCombination::Series ? 1.0 : 2.0),
+        shearRatio(p.shearRatio),
+        tanFriction(std::tan(p.frictionDeg * M_PI / 180.0)),
+        alphaR(p.alphaR), etaR(p.etaR), alphaTw(p.alphaTw), etaTw(p.etaTw) {}
+
+  double normalStiffness(double ki, double kj) const { return stiffnessFactor * ki * kj / (ki + kj); }
+};
+
+/// Caps a stored vector at `cap`; returns the energy dissipated by the slip, cap·(|trial| − cap)/stiffness.
+inline double capVector(Vec3& t, double cap, double stiffness) {
+  const double t2 = t.squaredNorm();
+  if (t2 <= cap * cap) return 0;
+  const double norm = std::sqrt(t2);
+  t *= cap / norm;
+  return cap * (norm - cap) / stiffness;
+}
+
+inline double capScalar(double& t, double cap, double stiffness) {
+  const double a = std::abs(t);
+  if (a <= cap) return 0;
+  t = std::copysign(cap, t);
+  return cap * (a - cap) / stiffness;
+}
+
+}  // namespace sgf

@@ -1,0 +1,451 @@
+#include "Engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "BinaryStream.h"
+#include "Error.h"
+
+namespace sgf {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+inline double sgn(double v) { return static_cast<double>((v > 0) - (v < 0)); }
+}  // namespace
+
+Engine::Engine(const PeriodicCell& cell, const EngineSettings& settings, const ContactParams& law)
+    : cell_(cell), settings_(settings), law_(law) {}
+
+void Engine::addParticle(const Vec3& x, double radius, std::uint64_t id) {
+  if (!(radius > 0) || !std::isfinite(radius) || !x.allFinite())
+    badInput("particle " + std::to_string(id) + ": radius must be positive and position finite");
+  const std::size_t i = p_.size();
+  p_.resize(i + 1);
+  p_.id[i] = id;
+  p_.s[i] = cell_.hInverse() * x;
+  p_.x[i] = x;
+  p_.v[i].setZero();
+  p_.omega[i].setZero();
+  p_.force[i].setZero();
+  p_.torque[i].setZero();
+  p_.radius[i] = radius;
+  const double volume = 4.0 / 3.0 * kPi * radius * radius * radius;
+  p_.mass[i] = settings_.density * volume;
+  p_.inertia[i] = 0.4 * p_.mass[i] * radius * radius;
+  p_.stiffness[i] = particleStiffness(law_, radius);
+  solidVolume_ += volume;
+  list_.rowStart.clear();  // the list no longer matches the particles
+  forcesValid_ = false;
+  updateTimeStep();
+}
+
+void Engine::setVelocity(std::size_t index, const Vec3& v, const Vec3& omega) {
+  p_.v.at(index) = v;
+  p_.omega.at(index) = omega;
+  forcesValid_ = false;
+}
+
+void Engine::updateTimeStep() {
+  if (settings_.fixedTimeStep > 0) {
+    dt_ = settings_.fixedTimeStep;
+    return;
+  }
+  double best = INFINITY;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double r = p_.radius[i];
+    best = std::min(best, r * std::sqrt(2 * r * settings_.density / p_.stiffness[i]));
+  }
+  dt_ = std::isfinite(best) ? settings_.timeStepFactor * best : 0.0;
+}
+
+void Engine::setDensity(double density) {
+  if (!(density > 0) || !std::isfinite(density)) badInput("density must be positive and finite");
+  const double ratio = density / settings_.density;
+  settings_.density = density;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    p_.mass[i] *= ratio;
+    p_.inertia[i] *= ratio;
+  }
+  if (ledgerStarted_) ledger_.parameterJumps += kinetic_ * (ratio - 1);
+  kinetic_ *= ratio;
+  updateTimeStep();
+}
+
+void Engine::setContactParams(const ContactParams& law) {
+  const bool track = ledgerStarted_ && forcesValid_;
+  const double before = track ? elasticEnergy() : 0.0;
+  law_ = law;
+  for (std::size_t i = 0; i < p_.size(); ++i) p_.stiffness[i] = particleStiffness(law_, p_.radius[i]);
+  const std::size_t m = list_.candidates();
+  if (law_.rolling && list_.rollingMoment.size() != m) list_.rollingMoment.assign(m, Vec3::Zero());
+  if (!law_.rolling) list_.rollingMoment.clear();
+  if (law_.twisting && list_.twistingMoment.size() != m) list_.twistingMoment.assign(m, 0.0);
+  if (!law_.twisting) list_.twistingMoment.clear();
+  updateTimeStep();
+  if (!forcesValid_) return;
+  // Re-evaluate at zero increment: new stiffness, new caps. The whole change of stored energy, caps
+  // included, is one jump of the ledger, not a dissipation.
+  const EnergyLedger saved = ledger_;
+  computeForces(0.0);
+  ledger_.frictionDissipation = saved.frictionDissipation;
+  ledger_.rollingDissipation = saved.rollingDissipation;
+  if (track) ledger_.parameterJumps += elasticEnergy() - before;
+}
+
+void Engine::ensureForces() {
+  if (list_.rowStart.size() != p_.size() + 1) {
+    const double skin = settings_.skinFactor * meanRadius();
+    rebuildContactList(list_, p_, cell_, skin, law_.rolling, law_.twisting);
+    maxDisplacement_ = 0;
+  }
+  if (!forcesValid_) {
+    computeForces(0.0);
+    forcesValid_ = true;
+  }
+}
+
+void Engine::resetLedger() {
+  ensureForces();
+  double ke = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    ke += 0.5 * (p_.mass[i] * p_.v[i].squaredNorm() + p_.inertia[i] * p_.omega[i].squaredNorm());
+  kinetic_ = ke;
+  ledger_ = EnergyLedger{};
+  ledger_.initial = elasticEnergy() + ke;
+  ledgerStarted_ = true;
+}
+
+double Engine::energyImbalance() const {
+  const EnergyLedger& g = ledger_;
+  return g.initial + g.boundaryWork + g.parameterJumps -
+         (elasticEnergy() + kinetic_ + g.frictionDissipation + g.rollingDissipation + g.dampingDissipation);
+}
+
+void Engine::step() {
+  if (p_.size() == 0) badInput("the engine has no particles");
+  ensureForces();
+  if (!ledgerStarted_) resetLedger();
+  const double dt = dt_;
+  const double lambda = settings_.damping;
+  const std::size_t n = p_.size();
+
+  // 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
+  double kinetic = 0, damped = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double invM = 1.0 / p_.mass[i], invI = 1.0 / p_.inertia[i];
+    Vec3& v = p_.v[i];
+    Vec3& w = p_.omega[i];
+    const Vec3& f = p_.force[i];
+    const Vec3& t = p_.torque[i];
+    for (int k = 0; k < 3; ++k) {
+      const double fd = -lambda * std::abs(f[k]) * sgn(v[k] + 0.5 * dt * f[k] * invM);
+      const double vNew = v[k] + dt * (f[k] + fd) * invM;
+      damped -= fd * 0.5 * (v[k] + vNew) * dt;
+      v[k] = vNew;
+      const double td = -lambda * std::abs(t[k]) * sgn(w[k] + 0.5 * dt * t[k] * invI);
+      const double wNew = w[k] + dt * (t[k] + td) * invI;
+      damped -= td * 0.5 * (w[k] + wNew) * dt;
+      w[k] = wNew;
+    }
+    kinetic += 0.5 * (p_.mass[i] * v.squaredNorm() + p_.inertia[i] * w.squaredNorm());
+  }
+
+  // 2. Cell and positions.
+  appliedGradient_ = velocityGradient_;
+  cell_.deform(velocityGradient_, dt);
+  const Mat3& h = cell_.h();
+  const Mat3& hInv = cell_.hInverse();
+  double maxDisp2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.s[i] += hInv * (p_.v[i] * dt);
+    p_.x[i] = h * p_.s[i];
+    maxDisp2 = std::max(maxDisp2, (h * (p_.s[i] - list_.s0[i])).squaredNorm());
+  }
+  maxDisplacement_ = std::sqrt(maxDisp2);
+
+  // 3. Neighbour list.
+  if (contactListExpired(list_, cell_, maxDisplacement_)) {
+    rebuildContactList(list_, p_, cell_, list_.skin, law_.rolling, law_.twisting);
+    maxDisplacement_ = 0;
+  }
+
+  // 4. Forces at the new positions.
+  computeForces(dt);
+  time_ += dt;
+  ++steps_;
+  kinetic_ = kinetic;
+  ledger_.dampingDissipation += damped;
+  checkHealth();
+}
+
+void Engine::checkHealth() const {
+  const double available = ledger_.initial + ledger_.boundaryWork + ledger_.parameterJumps;
+  const bool finite = std::isfinite(kinetic_) && stressMoment_.allFinite();
+  if (finite && kinetic_ <= 10 * std::max(available, 0.0) + 1e-300) return;
+  std::ostringstream os;
+  os << (finite ? "kinetic energy blew up" : "non-finite values") << " at step " << steps_ << " (t = " << time_
+     << " s): kinetic energy " << kinetic_ << " J against " << available
+     << " J put in; the time step " << dt_ << " s is too large for the contact stiffness: lower "
+     << "numerics.timestep_factor (now " << settings_.timeStepFactor << ") or the stiffness";
+  throw Error(ErrorKind::Numerical, os.str());
+}
+
+void Engine::computeForces(double dtIncrement) {
+  if (law_.rolling && law_.twisting) computeForcesWith<true, true>(dtIncrement);
+  else if (law_.rolling) computeForcesWith<true, false>(dtIncrement);
+  else if (law_.twisting) computeForcesWith<false, true>(dtIncrement);
+  else computeForcesWith<false, false>(dtIncrement);
+}
+
+// The pair loop, written once; the law's optional parts are compiled in or out.
+template <bool Rolling, bool Twisting>
+void Engine::computeForcesWith(double dt) {
+  const std::size_t n = p_.size();
+  std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
+  std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
+  const CundallStrackConstants law(law_);
+  const auto& shifts = cell_.shifts();
+  const Mat3 l = appliedGradient_;
+  const Vec3* x = p_.x.data();
+  const Vec3* v = p_.v.data();
+  const Vec3* w = p_.omega.data();
+  const double* r = p_.radius.data();
+  const double* k = p_.stiffness.data();
+  Vec3* force = p_.force.data();
+  Vec3* torque = p_.torque.data();
+  const std::int32_t* partner = list_.partner.data();
+  const std::uint8_t* shift = list_.shift.data();
+  std::uint8_t* active = list_.active.data();
+  Vec3* shear = list_.shearForce.data();
+  Vec3* rolling = Rolling ? list_.rollingMoment.data() : nullptr;
+  double* twisting = Twisting ? list_.twistingMoment.data() : nullptr;
+
+  Mat3 moment = Mat3::Zero();
+  double friction = 0, rollingLoss = 0;
+  std::size_t contacts = 0;
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = x[i], vi = v[i], wi = w[i];
+    const double ri = r[i], ki = k[i];
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    const std::int32_t end = list_.rowStart[i + 1];
+    for (std::int32_t c = list_.rowStart[i]; c < end; ++c) {
+      const std::int32_t j = partner[c];
+      const Vec3 branch = x[j] + shifts[shift[c]] - xi;
+      const double d2 = branch.squaredNorm();
+      const double rj = r[j], reach = ri + rj;
+      if (d2 >= reach * reach) {
+        if (active[c]) {
+          active[c] = 0;
+          shear[c].setZero();
+          if constexpr (Rolling) rolling[c].setZero();
+          if constexpr (Twisting) twisting[c] = 0;
+        }
+        continue;
+      }
+      active[c] = 1;
+      ++contacts;
+      const double dist = std::sqrt(d2);
+      const Vec3 nrm = branch / dist;
+      const double overlap = reach - dist;
+      const double kn = law.normalStiffness(ki, k[j]);
+      const double fn = kn * overlap;
+      const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
+
+      // Relative velocity of j's material point against i's at the contact point.
+      const Vec3 vc = v[j] - vi + l * branch - (aj * w[j] + ai * wi).cross(nrm);
+      const Vec3 vt = vc - vc.dot(nrm) * nrm;
+      const double kt = law.shearRatio * kn;
+      Vec3 fs = shear[c];
+      rotateIntoPlane(fs, nrm);
+      fs -= (kt * dt) * vt;
+      friction += capVector(fs, fn * law.tanFriction, kt);
+      shear[c] = fs;
+
+      const Vec3 f = fn * nrm + fs;
+      fi -= f;
+      force[j] += f;
+      const Vec3 tq = fs.cross(nrm);  // = −n × F_s: the shear force's moment about each centre per unit arm
+      ti += ai * tq;
+      torque[j] += aj * tq;
+
+      if constexpr (Rolling || Twisting) {
+        const Vec3 wr = w[j] - wi;
+        const double capArm = fn * std::min(ri, rj);
+        if constexpr (Rolling) {
+          const double kr = law.alphaR * kt * ri * rj;
+          Vec3 mr = rolling[c];
+          rotateIntoPlane(mr, nrm);
+          mr -= (kr * dt) * (wr - wr.dot(nrm) * nrm);
+          rollingLoss += capVector(mr, law.etaR * capArm, kr);
+          rolling[c] = mr;
+          ti -= mr;
+          torque[j] += mr;
+        }
+        if constexpr (Twisting) {
+          const double ktw = law.alphaTw * kt * ri * rj;
+          double mt = twisting[c] - ktw * dt * wr.dot(nrm);
+          rollingLoss += capScalar(mt, law.etaTw * capArm, ktw);
+          twisting[c] = mt;
+          ti -= mt * nrm;
+          torque[j] += mt * nrm;
+        }
+      }
+      moment.noalias() += f * branch.transpose();
+    }
+    force[i] += fi;
+    torque[i] += ti;
+  }
+
+  if (dt > 0) ledger_.boundaryWork -= 0.5 * dt * (stressMoment_ + moment).cwiseProduct(l).sum();
+  stressMoment_ = moment;
+  activeContacts_ = contacts;
+  ledger_.frictionDissipation += friction;
+  ledger_.rollingDissipation += rollingLoss;
+}
+
+template <class Visit>
+void Engine::forEachContact(Visit&& visit) const {
+  if (list_.rowStart.size() != p_.size() + 1) return;  // no list yet: no contacts
+  const auto& shifts = cell_.shifts();
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::int32_t c = list_.rowStart[i]; c < list_.rowStart[i + 1]; ++c) {
+      if (!list_.active[c]) continue;
+      const std::int32_t j = list_.partner[c];
+      const Vec3 branch = p_.x[j] + shifts[list_.shift[c]] - p_.x[i];
+      const double dist = branch.norm();
+      const double overlap = p_.radius[i] + p_.radius[j] - dist;
+      if (overlap <= 0) continue;
+      visit(i, static_cast<std::size_t>(j), c, Vec3(branch / dist), overlap);
+    }
+}
+
+Mat3 Engine::stress() const { return stressMoment_ / cell_.volume(); }
+
+double Engine::elasticEnergy() const {
+  const CundallStrackConstants law(law_);
+  double energy = 0;
+  forEachContact([&](std::size_t i, std::size_t j, std::size_t c, const Vec3&, double overlap) {
+    const double kn = law.normalStiffness(p_.stiffness[i], p_.stiffness[j]);
+    const double kt = law.shearRatio * kn;
+    energy += 0.5 * kn * overlap * overlap + 0.5 * list_.shearForce[c].squaredNorm() / kt;
+    const double rr = p_.radius[i] * p_.radius[j];
+    if (law_.rolling && law.alphaR > 0) energy += 0.5 * list_.rollingMoment[c].squaredNorm() / (law.alphaR * kt * rr);
+    if (law_.twisting && law.alphaTw > 0) {
+      const double m = list_.twistingMoment[c];
+      energy += 0.5 * m * m / (law.alphaTw * kt * rr);
+    }
+  });
+  return energy;
+}
+
+double Engine::unbalancedForceRatio() const {
+  const CundallStrackConstants law(law_);
+  double contactSum = 0;
+  std::size_t contacts = 0;
+  forEachContact([&](std::size_t i, std::size_t j, std::size_t c, const Vec3& nrm, double overlap) {
+    const double fn = law.normalStiffness(p_.stiffness[i], p_.stiffness[j]) * overlap;
+    contactSum += (fn * nrm + list_.shearForce[c]).norm();
+    ++contacts;
+  });
+  if (contacts == 0) return 0;
+  double particleSum = 0;
+  for (const Vec3& f : p_.force) particleSum += f.norm();
+  return (particleSum / p_.size()) / (contactSum / contacts);
+}
+
+Fabric Engine::fabric() const {
+  Fabric fab;
+  std::size_t contacts = 0;
+  forEachContact([&](std::size_t, std::size_t, std::size_t, const Vec3& nrm, double) {
+    fab.tensor.noalias() += nrm * nrm.transpose();
+    ++contacts;
+  });
+  if (contacts == 0) return fab;
+  fab.tensor /= static_cast<double>(contacts);
+  const Mat3 dev = 7.5 * (fab.tensor - Mat3::Identity() / 3.0);
+  fab.anisotropy = std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
+  return fab;
+}
+
+double Engine::isotropicStiffness() const {
+  const CundallStrackConstants law(law_);
+  double sum = 0;
+  forEachContact([&](std::size_t i, std::size_t j, std::size_t, const Vec3&, double overlap) {
+    const double dist = p_.radius[i] + p_.radius[j] - overlap;
+    sum += law.normalStiffness(p_.stiffness[i], p_.stiffness[j]) * dist * dist;
+  });
+  return sum / (3 * cell_.volume());
+}
+
+double Engine::meanRadius() const {
+  double sum = 0;
+  for (double r : p_.radius) sum += r;
+  return p_.size() ? sum / p_.size() : 0.0;
+}
+
+double Engine::inertialNumber(double strainRate, double diameter, double pressure) const {
+  return std::abs(strainRate) * diameter * std::sqrt(settings_.density / pressure);
+}
+
+// ---- state ---------------------------------------------------------------------------------------
+
+namespace {
+constexpr std::uint64_t kStateMagic = 0x31304d4544464753ull;  // "SGFDEM01"
+}
+
+void Engine::save(std::ostream& out) const {
+  using namespace binary;
+  put(out, kStateMagic);
+  put(out, cell_.h());
+  put(out, settings_);
+  put(out, law_);
+  putVector(out, p_.id); putVector(out, p_.s); putVector(out, p_.v); putVector(out, p_.omega);
+  putVector(out, p_.force); putVector(out, p_.torque); putVector(out, p_.radius); putVector(out, p_.mass);
+  putVector(out, p_.inertia); putVector(out, p_.stiffness);
+  putVector(out, list_.rowStart); putVector(out, list_.partner); putVector(out, list_.shift);
+  putVector(out, list_.active); putVector(out, list_.shearForce); putVector(out, list_.rollingMoment);
+  putVector(out, list_.twistingMoment); putVector(out, list_.s0);
+  put(out, list_.h0); put(out, list_.h0Inverse); put(out, list_.skin); put(out, list_.cutoffMax); put(out, list_.builds);
+  put(out, velocityGradient_); put(out, appliedGradient_); put(out, stressMoment_);
+  put(out, dt_); put(out, time_); put(out, steps_); put(out, solidVolume_); put(out, kinetic_);
+  put(out, maxDisplacement_); put(out, activeContacts_); put(out, ledger_);
+  put(out, ledgerStarted_); put(out, forcesValid_);
+  if (!out) throw Error(ErrorKind::Runtime, "writing the engine state failed");
+}
+
+Engine Engine::load(std::istream& in) {
+  using namespace binary;
+  std::uint64_t magic = 0;
+  get(in, magic);
+  if (magic != kStateMagic) throw Error(ErrorKind::Runtime, "not an sgf-mc engine state (bad magic)");
+  Engine e;
+  Mat3 h;
+  get(in, h);
+  e.cell_.setH(h);
+  get(in, e.settings_);
+  get(in, e.law_);
+  Particles& p = e.p_;
+  getVector(in, p.id); getVector(in, p.s); getVector(in, p.v); getVector(in, p.omega);
+  getVector(in, p.force); getVector(in, p.torque); getVector(in, p.radius); getVector(in, p.mass);
+  getVector(in, p.inertia); getVector(in, p.stiffness);
+  p.x.resize(p.s.size());
+  for (std::size_t i = 0; i < p.s.size(); ++i) p.x[i] = e.cell_.h() * p.s[i];
+  ContactList& c = e.list_;
+  getVector(in, c.rowStart); getVector(in, c.partner); getVector(in, c.shift); getVector(in, c.active);
+  getVector(in, c.shearForce); getVector(in, c.rollingMoment); getVector(in, c.twistingMoment); getVector(in, c.s0);
+  get(in, c.h0); get(in, c.h0Inverse); get(in, c.skin); get(in, c.cutoffMax); get(in, c.builds);
+  get(in, e.velocityGradient_); get(in, e.appliedGradient_); get(in, e.stressMoment_);
+  get(in, e.dt_); get(in, e.time_); get(in, e.steps_); get(in, e.solidVolume_); get(in, e.kinetic_);
+  get(in, e.maxDisplacement_); get(in, e.activeContacts_); get(in, e.ledger_);
+  get(in, e.ledgerStarted_); get(in, e.forcesValid_);
+  const std::size_t n = p.radius.size();
+  const auto same = [n](std::size_t m) { return m == n; };
+  if (!same(p.id.size()) || !same(p.v.size()) || !same(p.mass.size()) || (c.rowStart.size() != n + 1 && !c.rowStart.empty()) ||
+      c.partner.size() != c.shift.size() || c.partner.size() != c.active.size() || !same(c.s0.size()))
+    throw Error(ErrorKind::Runtime, "engine state inconsistent (array sizes differ)");
+  return e;
+}
+
+}  // namespace sgf

@@ -1,0 +1,128 @@
+#pragma once
+// The DEM engine: spheres in a deforming periodic cell (METHOD.md §2–3).
+//
+// One step (leap-frog, forces always current with positions):
+//   1. v ← v + Δt·(F + F_damp)/m,  ω ← ω + Δt·(T + T_damp)/I   (local non-viscous damping)
+//   2. H ← exp(L·Δt)·H;  s ← s + H⁻¹·v·Δt;  x = H·s           (homogeneous flow + fluctuation)
+//   3. rebuild the Verlet list if some pair may have closed the skin
+//   4. contact forces at the new positions; the incremental shear uses the velocities and L that
+//      produced this very displacement, so the spring update and the geometry agree exactly.
+// Velocities are fluctuations about the homogeneous flow L·x; for the quasi-static tests this engine
+// exists for, the flow's own inertia (|L|·|v|, order 10⁻⁴ s⁻¹ times a tiny v) is left out.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "ContactList.h"
+#include "CundallStrack.h"
+#include "EnergyLedger.h"
+#include "Particles.h"
+#include "PeriodicCell.h"
+
+namespace sgf {
+
+struct EngineSettings {
+  double density = 2650;        // ρ [kg/m³]; quasi-static tests scale it up (paper: 1e13)
+  double damping = 0.2;         // local non-viscous damping coefficient λ ∈ [0, 1)
+  double timeStepFactor = 0.5;  // c in Δt = c·min_i r_i·sqrt(2·r_i·ρ/k_i)
+  double fixedTimeStep = 0;     // [s]; > 0 replaces the critical-step estimate
+  double skinFactor = 0.3;      // Verlet skin as a fraction of the mean radius
+};
+
+struct Fabric {
+  Mat3 tensor = Mat3::Zero();  // φ = ⟨n ⊗ n⟩ over contacts
+  double anisotropy = 0;       // a = sqrt(3/2·a':a'), a' = 15/2·(φ − I/3)
+};
+
+class Engine {
+public:
+  Engine(const PeriodicCell& cell, const EngineSettings& settings, const ContactParams& law);
+
+  /// Adds a sphere at Cartesian position x [m] with radius r [m]; ids must be unique.
+  void addParticle(const Vec3& x, double radius, std::uint64_t id);
+  void setVelocity(std::size_t index, const Vec3& v, const Vec3& omega = Vec3::Zero());
+
+  /// The velocity gradient L [1/s] applied from the next step on.
+  void setVelocityGradient(const Mat3& l) { velocityGradient_ = l; }
+  const Mat3& velocityGradient() const { return velocityGradient_; }
+
+  /// Swaps the contact law without moving particles: stored forces stay, the change of stored elastic
+  /// energy is booked in the ledger, forces are re-capped, and the time step follows the stiffness.
+  void setContactParams(const ContactParams& law);
+  const ContactParams& contactParams() const { return law_; }
+  void setDensity(double density);
+  void setDamping(double damping) { settings_.damping = damping; }
+  const EngineSettings& settings() const { return settings_; }
+
+  void step();
+  void run(std::uint64_t steps) {
+    for (std::uint64_t k = 0; k < steps; ++k) step();
+  }
+
+  const Particles& particles() const { return p_; }
+  const PeriodicCell& cell() const { return cell_; }
+  const ContactList& contactList() const { return list_; }
+  double time() const { return time_; }
+  double timeStep() const { return dt_; }
+  std::uint64_t stepCount() const { return steps_; }
+
+  // Measurements, all of the current configuration.
+  Mat3 stress() const;  // Love–Weber σ = (1/V)·Σ f ⊗ l [Pa], compression positive
+  double meanStress() const { return stress().trace() / 3; }                                  // p [Pa]
+  double deviatorStress() const { const Mat3 s = stress(); return s(2, 2) - 0.5 * (s(0, 0) + s(1, 1)); }  // q
+  double solidVolume() const { return solidVolume_; }
+  double voidRatio() const { return (cell_.volume() - solidVolume_) / solidVolume_; }
+  std::size_t contactCount() const { return activeContacts_; }
+  double coordinationNumber() const { return p_.size() ? 2.0 * activeContacts_ / p_.size() : 0.0; }
+  double unbalancedForceRatio() const;
+  double kineticEnergy() const { return kinetic_; }  // fluctuating, translational + rotational, at t − Δt/2
+  double elasticEnergy() const;
+  Fabric fabric() const;
+  double meanRadius() const;
+  /// Stress change per unit isotropic strain of one axis, (1/3V)·Σ k_n·|l|² [Pa]: the servo's plant gain.
+  double isotropicStiffness() const;
+
+  const EnergyLedger& ledger() const { return ledger_; }
+  /// Restarts the ledger from the current elastic + kinetic energy.
+  void resetLedger();
+  /// initial + boundary work + jumps − (elastic + kinetic + dissipated) [J].
+  double energyImbalance() const;
+
+  /// The inertial number I = ε̇·d·sqrt(ρ/p) of a strain rate ε̇ [1/s] for grains of diameter d [m].
+  double inertialNumber(double strainRate, double diameter, double pressure) const;
+
+  /// Whole-state save and load: a loaded engine continues bit-identically to the saved one.
+  void save(std::ostream& out) const;
+  static Engine load(std::istream& in);
+
+private:
+  Engine() = default;
+  void updateTimeStep();
+  void ensureForces();
+  void computeForces(double dtIncrement);
+  template <bool Rolling, bool Twisting>
+  void computeForcesWith(double dtIncrement);
+  template <class Visit>
+  void forEachContact(Visit&& visit) const;
+  void checkHealth() const;
+
+  PeriodicCell cell_;
+  EngineSettings settings_;
+  ContactParams law_;
+  Particles p_;
+  ContactList list_;
+  Mat3 velocityGradient_ = Mat3::Zero();
+  Mat3 appliedGradient_ = Mat3::Zero();   // L of the last step: the flow that produced the displacement
+  Mat3 stressMoment_ = Mat3::Zero();      // Σ f ⊗ l = V·σ [N·m]
+  double dt_ = 0, time_ = 0;
+  std::uint64_t steps_ = 0;
+  double solidVolume_ = 0;
+  double kinetic_ = 0;
+  double maxDisplacement_ = 0;            // max |H·(s − s0)| since the last list build [m]
+  std::size_t activeContacts_ = 0;
+  EnergyLedger ledger_;
+  bool ledgerStarted_ = false;
+  bool forcesValid_ = false;
+};
+
+}  // namespace sgf

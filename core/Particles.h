@@ -1,0 +1,32 @@
+#pragma once
+// Particles as a structure of arrays (one array per property), spheres only.
+// `id` is stable: storage may be reordered (spatial sort, METIS order) without changing meaning.
+#include <cstdint>
+#include <vector>
+
+#include "Vec.h"
+
+namespace sgf {
+
+struct Particles {
+  std::vector<std::uint64_t> id;
+  std::vector<Vec3> s;        // reduced (cell) coordinates; x = H·s. Wrapped into [0,1) at each list rebuild.
+  std::vector<Vec3> x;        // Cartesian position [m], derived: H·s, refreshed every step
+  std::vector<Vec3> v;        // fluctuating velocity [m/s]: absolute velocity minus the homogeneous flow L·x
+  std::vector<Vec3> omega;    // angular velocity [rad/s]
+  std::vector<Vec3> force;    // [N]
+  std::vector<Vec3> torque;   // [N·m]
+  std::vector<double> radius;       // [m]
+  std::vector<double> mass;         // [kg]
+  std::vector<double> inertia;      // [kg·m²], 2/5·m·r²
+  std::vector<double> stiffness;    // per-particle spring k_i [N/m] of the contact law (METHOD.md §2)
+
+  std::size_t size() const { return radius.size(); }
+
+  void resize(std::size_t n) {
+    id.resize(n); s.resize(n); x.resize(n); v.resize(n); omega.resize(n); force.resize(n);
+    torque.resize(n); radius.resize(n); mass.resize(n); inertia.resize(n); stiffness.resize(n);
+  }
+};
+
+}  // namespace sgf

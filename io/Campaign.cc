@@ -1,0 +1,7 @@
+#include "Campaign.h"
+
+#include "Error.h"
+
+namespace sgf {
+CampaignSpec loadCampaign(const std::string& path) { badInput(path + ": campaign files are not read yet"); }
+}  // namespace sgf

@@ -1,0 +1,174 @@
+// sgf-mc bench dem: the engine's throughput on a dense periodic packing under the cyclic test's
+// constant-volume loading (tests/bench/README.md explains how the numbers are compared).
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "Engine.h"
+#include "Error.h"
+#include "IsotropicCompression.h"
+#include "PackingText.h"
+#include "RandomPacking.h"
+#include "Verbs.h"
+
+namespace sgf::cli {
+
+namespace {
+
+struct BenchOptions {
+  int particles = 3000;
+  long steps = 20000;
+  int tile = 1;
+  std::uint64_t seed = 1;
+  double skin = 0.3;
+  bool rolling = true;
+  bool json = false;
+  std::string exportPacking;
+};
+
+double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double peakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+// A dense packing at σ0 = 100 kPa: Ottawa-like diameters (log-uniform in 0.10–0.30 mm), a gas-like cloud
+// at solid fraction 0.30, isotropic compression at μ = 10° without rolling (which lands near solid
+// fraction 0.62, e ≈ 0.62), then the default law (μ = 15°, rolling) for the timed steps. `tile` replicates it m×m×m, which
+// is exact in a periodic cell and gives large packings without preparing them.
+Engine preparePacking(const BenchOptions& o, double& setupSeconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RandomStream rng(o.seed, stream::kBench, 0.0, 0);
+  std::vector<double> radii(static_cast<std::size_t>(o.particles));
+  double solid = 0;
+  for (double& r : radii) {
+    r = 0.5 * 1e-4 * std::pow(3.0, rng.uniform());
+    solid += 4.0 / 3.0 * M_PI * r * r * r;
+  }
+  const PeriodicCell cell = PeriodicCell::cube(std::cbrt(solid / 0.30));
+  const Cloud cloud = placeRandomCloud(radii, cell, rng);
+
+  EngineSettings settings;
+  settings.density = 1e13;
+  settings.skinFactor = o.skin;
+  ContactParams law;
+  law.rolling = o.rolling;
+  ContactParams compaction = law;
+  compaction.frictionDeg = 10;
+  compaction.rolling = false;
+  Engine engine(cell, settings, compaction);
+  for (std::size_t i = 0; i < cloud.radius.size(); ++i) engine.addParticle(cloud.position[i], cloud.radius[i], i);
+  CompressionOptions c;
+  c.targetPressure = 1e5;
+  c.pressureTolerance = 0.02;
+  c.unbalancedTolerance = 0.01;
+  compressIsotropically(engine, c);
+  engine.setContactParams(law);
+
+  if (o.tile > 1) {
+    const Mat3 h = engine.cell().h() * o.tile;
+    Engine big(PeriodicCell(h), settings, law);
+    const auto& p = engine.particles();
+    std::uint64_t id = 0;
+    for (int a = 0; a < o.tile; ++a)
+      for (int b = 0; b < o.tile; ++b)
+        for (int c3 = 0; c3 < o.tile; ++c3)
+          for (std::size_t i = 0; i < p.size(); ++i)
+            big.addParticle(p.x[i] + engine.cell().h() * Vec3(a, b, c3), p.radius[i], id++);
+    setupSeconds = seconds(t0, std::chrono::steady_clock::now());
+    return big;
+  }
+  setupSeconds = seconds(t0, std::chrono::steady_clock::now());
+  return engine;
+}
+
+int runDemBench(const BenchOptions& o) {
+  if (o.particles < 10) badInput("bench dem: --particles must be at least 10");
+  if (o.steps < 1) badInput("bench dem: --steps must be at least 1");
+  double setup = 0;
+  Engine engine = preparePacking(o, setup);
+  if (!o.exportPacking.empty()) {
+    Packing pk;
+    pk.cell = engine.cell().h();
+    pk.position = engine.particles().x;
+    pk.radius = engine.particles().radius;
+    writePackingText(o.exportPacking, pk);
+  }
+  const double solidFraction = engine.solidVolume() / engine.cell().volume();
+
+  // Constant-volume cyclic strain, CSA 0.2 %, f = 0.0083 Hz, first quarter cycle in compression.
+  const double csa = 0.002, omega = 2 * M_PI * 0.0083;
+  const double dt = engine.timeStep();
+  const std::uint64_t buildsBefore = engine.contactList().builds;
+  std::uint64_t contactSteps = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < o.steps; ++k) {
+    const double t = engine.time();
+    const double rate = csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;  // ε̇_zz, compression +
+    Mat3 l = Mat3::Zero();
+    l(2, 2) = -rate;
+    l(0, 0) = l(1, 1) = 0.5 * rate;
+    engine.setVelocityGradient(l);
+    engine.step();
+    contactSteps += engine.contactCount();
+  }
+  const double wall = seconds(t0, std::chrono::steady_clock::now());
+  const double n = static_cast<double>(engine.particles().size());
+
+  nlohmann::json j;
+  j["particles"] = engine.particles().size();
+  j["steps"] = o.steps;
+  j["wall_s"] = wall;
+  j["setup_s"] = setup;
+  j["particle_steps_per_s"] = n * o.steps / wall;
+  j["steps_per_s"] = o.steps / wall;
+  j["contacts_per_particle"] = engine.coordinationNumber();
+  j["candidates_per_particle"] = engine.contactList().candidates() / n;
+  j["ns_per_contact"] = 1e9 * wall / static_cast<double>(contactSteps);
+  j["list_rebuilds"] = engine.contactList().builds - buildsBefore;
+  j["solid_fraction"] = solidFraction;
+  j["p_Pa"] = engine.meanStress();
+  j["time_step_s"] = dt;
+  j["rolling"] = o.rolling;
+  j["skin_factor"] = o.skin;
+  j["peak_rss_mb"] = peakRssMb();
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "bench dem: " << j["particles"] << " particles, " << o.steps << " steps in " << wall << " s: "
+              << j["particle_steps_per_s"].get<double>() << " particle-steps/s, "
+              << j["contacts_per_particle"].get<double>() << " contacts/particle, "
+              << j["ns_per_contact"].get<double>() << " ns/contact\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Action addBenchVerb(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "Benchmarks of the engine (tests/bench/README.md)");
+  bench->require_subcommand(1);
+  auto* dem = bench->add_subcommand("dem", "DEM throughput: dense periodic packing, constant-volume cyclic steps");
+  auto o = std::make_shared<BenchOptions>();
+  dem->add_option("--particles", o->particles, "particles in the prepared packing")->capture_default_str();
+  dem->add_option("--steps", o->steps, "timed cyclic steps")->capture_default_str();
+  dem->add_option("--tile", o->tile, "replicate the packing m×m×m (exact in a periodic cell)")->capture_default_str()
+      ->check(CLI::Range(1, 20));
+  dem->add_option("--seed", o->seed, "random seed of the packing")->capture_default_str();
+  dem->add_option("--skin", o->skin, "Verlet skin as a fraction of the mean radius")->capture_default_str()
+      ->check(CLI::Range(0.01, 2.0));
+  dem->add_flag("!--no-rolling", o->rolling, "Cundall–Strack without rolling resistance");
+  dem->add_option("--export-packing", o->exportPacking, "write the prepared packing (text) to this path");
+  dem->add_flag("--json", o->json, "print the result as JSON");
+  return [o] { return runDemBench(*o); };
+}
+
+}  // namespace sgf::cli

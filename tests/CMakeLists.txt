@@ -1,0 +1,12 @@
+# Tests mirror the source tree. Labels: unit, mpi, regression, bench (see README "Tests").
+include(GoogleTest)
+
+function(sgf_unit_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 30)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(bench)
