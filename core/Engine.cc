@@ -93,7 +93,7 @@ void Engine::setContactParams(const ContactParams& law) {
   if (track) ledger_.parameterJumps += elasticEnergy() - before;
 }
 
-void Engine::ensureForces() {
+void Engine::prepare() {
   if (list_.rowStart.size() != p_.size() + 1) {
     const double skin = settings_.skinFactor * meanRadius();
     rebuildContactList(list_, p_, cell_, skin, law_.rolling, law_.twisting);
@@ -106,7 +106,7 @@ void Engine::ensureForces() {
 }
 
 void Engine::resetLedger() {
-  ensureForces();
+  prepare();
   double ke = 0;
   for (std::size_t i = 0; i < p_.size(); ++i)
     ke += 0.5 * (p_.mass[i] * p_.v[i].squaredNorm() + p_.inertia[i] * p_.omega[i].squaredNorm());
@@ -124,7 +124,7 @@ double Engine::energyImbalance() const {
 
 void Engine::step() {
   if (p_.size() == 0) badInput("the engine has no particles");
-  ensureForces();
+  prepare();
   if (!ledgerStarted_) resetLedger();
   const double dt = dt_;
   const double lambda = settings_.damping;

@@ -54,6 +54,9 @@ public:
   void setDamping(double damping) { settings_.damping = damping; }
   const EngineSettings& settings() const { return settings_; }
 
+  /// Builds the neighbour list and evaluates the forces of the current configuration, if not done yet
+  /// (step() does it by itself; call it to read forces or stress before the first step).
+  void prepare();
   void step();
   void run(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) step();
@@ -98,7 +101,6 @@ public:
 private:
   Engine() = default;
   void updateTimeStep();
-  void ensureForces();
   void computeForces(double dtIncrement);
   template <bool Rolling, bool Twisting>
   void computeForcesWith(double dtIncrement);
