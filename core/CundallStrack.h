@@ -67,20 +67,21 @@ struct CundallStrackConstants {
   double normalStiffness(double ki, double kj) const { return stiffnessFactor * ki * kj / (ki + kj); }
 };
 
-/// Caps a stored vector at `cap`; returns the energy dissipated by the slip, cap·(|trial| − cap)/stiffness.
-inline double capVector(Vec3& t, double cap, double stiffness) {
+/// Caps the trial value `t` (= before − stiffness·step) of a stored vector at `cap` and returns the energy
+/// the slip dissipated: the midpoint work −½(before + after)·step minus the change of stored energy
+/// (|after|² − |before|²)/(2·stiffness). This is exactly zero while the spring sticks and stays exact
+/// when the cap itself moves (a changing normal force), so the ledger closes at second order in Δt.
+inline double slipVector(Vec3& t, const Vec3& before, const Vec3& step, double cap, double stiffness) {
   const double t2 = t.squaredNorm();
   if (t2 <= cap * cap) return 0;
-  const double norm = std::sqrt(t2);
-  t *= cap / norm;
-  return cap * (norm - cap) / stiffness;
+  t *= cap / std::sqrt(t2);
+  return -0.5 * (before + t).dot(step) - (cap * cap - before.squaredNorm()) / (2 * stiffness);
 }
 
-inline double capScalar(double& t, double cap, double stiffness) {
-  const double a = std::abs(t);
-  if (a <= cap) return 0;
+inline double slipScalar(double& t, double before, double step, double cap, double stiffness) {
+  if (std::abs(t) <= cap) return 0;
   t = std::copysign(cap, t);
-  return cap * (a - cap) / stiffness;
+  return -0.5 * (before + t) * step - (cap * cap - before * before) / (2 * stiffness);
 }
 
 }  // namespace sgf

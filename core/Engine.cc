@@ -257,10 +257,11 @@ void Engine::computeForcesWith(double dt) {
       const Vec3 vc = v[j] - vi + l * branch - (aj * w[j] + ai * wi).cross(nrm);
       const Vec3 vt = vc - vc.dot(nrm) * nrm;
       const double kt = law.shearRatio * kn;
-      Vec3 fs = shear[c];
-      rotateIntoPlane(fs, nrm);
-      fs -= (kt * dt) * vt;
-      friction += capVector(fs, fn * law.tanFriction, kt);
+      Vec3 stored = shear[c];
+      rotateIntoPlane(stored, nrm);
+      const Vec3 slide = vt * dt;
+      Vec3 fs = stored - kt * slide;
+      friction += slipVector(fs, stored, slide, fn * law.tanFriction, kt);
       shear[c] = fs;
 
       const Vec3 f = fn * nrm + fs;
@@ -275,18 +276,20 @@ void Engine::computeForcesWith(double dt) {
         const double capArm = fn * std::min(ri, rj);
         if constexpr (Rolling) {
           const double kr = law.alphaR * kt * ri * rj;
-          Vec3 mr = rolling[c];
-          rotateIntoPlane(mr, nrm);
-          mr -= (kr * dt) * (wr - wr.dot(nrm) * nrm);
-          rollingLoss += capVector(mr, law.etaR * capArm, kr);
+          Vec3 stored = rolling[c];
+          rotateIntoPlane(stored, nrm);
+          const Vec3 roll = (wr - wr.dot(nrm) * nrm) * dt;
+          Vec3 mr = stored - kr * roll;
+          rollingLoss += slipVector(mr, stored, roll, law.etaR * capArm, kr);
           rolling[c] = mr;
           ti -= mr;
           torque[j] += mr;
         }
         if constexpr (Twisting) {
           const double ktw = law.alphaTw * kt * ri * rj;
-          double mt = twisting[c] - ktw * dt * wr.dot(nrm);
-          rollingLoss += capScalar(mt, law.etaTw * capArm, ktw);
+          const double twist = wr.dot(nrm) * dt;
+          double mt = twisting[c] - ktw * twist;
+          rollingLoss += slipScalar(mt, twisting[c], twist, law.etaTw * capArm, ktw);
           twisting[c] = mt;
           ti -= mt * nrm;
           torque[j] += mt * nrm;
