@@ -93,8 +93,47 @@ void Engine::setContactParams(const ContactParams& law) {
   if (track) ledger_.parameterJumps += elasticEnergy() - before;
 }
 
+std::size_t Engine::indexOf(std::uint64_t id) const {
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.id[i] == id) return i;
+  throw Error(ErrorKind::Runtime, "no particle with id " + std::to_string(id));
+}
+
+namespace {
+// Spreads the low 10 bits of v so that two zero bits separate each (for a 30-bit Morton key).
+std::uint32_t spreadBits(std::uint32_t v) {
+  v &= 0x3ffu;
+  v = (v | (v << 16)) & 0x030000ffu;
+  v = (v | (v << 8)) & 0x0300f00fu;
+  v = (v | (v << 4)) & 0x030c30c3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+}  // namespace
+
+// Neighbours in space become neighbours in memory (Morton order of the reduced coordinates), so the
+// pair loop's reads of partner j mostly hit cache lines already loaded for earlier pairs: measured 1.7×
+// on 30,000 particles (tests/bench/README.md).
+void Engine::sortForLocality() {
+  const std::size_t n = p_.size();
+  std::vector<std::pair<std::uint32_t, std::size_t>> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c[3];
+    for (int k = 0; k < 3; ++k) {
+      const double u = p_.s[i][k] - std::floor(p_.s[i][k]);
+      c[k] = std::min<std::uint32_t>(1023u, static_cast<std::uint32_t>(u * 1024));
+    }
+    keys[i] = {spreadBits(c[0]) | (spreadBits(c[1]) << 1) | (spreadBits(c[2]) << 2), i};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = keys[k].second;
+  p_.permute(order);
+}
+
 void Engine::prepare() {
   if (list_.rowStart.size() != p_.size() + 1) {
+    if (list_.rowStart.empty()) sortForLocality();
     const double skin = settings_.skinFactor * meanRadius();
     rebuildContactList(list_, p_, cell_, skin, law_.rolling, law_.twisting);
     maxDisplacement_ = 0;

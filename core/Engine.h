@@ -56,7 +56,11 @@ public:
 
   /// Builds the neighbour list and evaluates the forces of the current configuration, if not done yet
   /// (step() does it by itself; call it to read forces or stress before the first step).
+  /// The first build after particles were added sorts them along a space-filling curve for memory
+  /// locality: indices change there, ids never do (use indexOf).
   void prepare();
+  /// Index of the particle with this id (a linear search: not for loops over particles).
+  std::size_t indexOf(std::uint64_t id) const;
   void step();
   void run(std::uint64_t steps) {
     for (std::uint64_t k = 0; k < steps; ++k) step();
@@ -101,6 +105,7 @@ public:
 private:
   Engine() = default;
   void updateTimeStep();
+  void sortForLocality();
   void computeForces(double dtIncrement);
   template <bool Rolling, bool Twisting>
   void computeForcesWith(double dtIncrement);

@@ -2,6 +2,7 @@
 // Particles as a structure of arrays (one array per property), spheres only.
 // `id` is stable: storage may be reordered (spatial sort, METIS order) without changing meaning.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "Vec.h"
@@ -23,10 +24,30 @@ struct Particles {
 
   std::size_t size() const { return radius.size(); }
 
+  /// Reorders every array so that new index k holds the particle at old index order[k].
+  void permute(const std::vector<std::size_t>& order);
+
   void resize(std::size_t n) {
     id.resize(n); s.resize(n); x.resize(n); v.resize(n); omega.resize(n); force.resize(n);
     torque.resize(n); radius.resize(n); mass.resize(n); inertia.resize(n); stiffness.resize(n);
   }
 };
+
+namespace detail {
+template <class T>
+void permuteArray(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
+  a = std::move(out);
+}
+}  // namespace detail
+
+inline void Particles::permute(const std::vector<std::size_t>& order) {
+  using detail::permuteArray;
+  permuteArray(id, order); permuteArray(s, order); permuteArray(x, order); permuteArray(v, order);
+  permuteArray(omega, order); permuteArray(force, order); permuteArray(torque, order);
+  permuteArray(radius, order); permuteArray(mass, order); permuteArray(inertia, order);
+  permuteArray(stiffness, order);
+}
 
 }  // namespace sgf

@@ -10,3 +10,4 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(bench)
+add_subdirectory(io)

@@ -21,6 +21,10 @@ Engine pair(const ContactParams& law, double overlap, const Vec3& dir, const Eng
   return e;
 }
 
+// Indices of the two spheres (prepare() may reorder particles; ids are stable).
+std::size_t first(const Engine& e) { return e.indexOf(1); }
+std::size_t second(const Engine& e) { return e.indexOf(2); }
+
 double seriesStiffness(double ki, double kj) { return ki * kj / (ki + kj); }
 
 TEST(ContactLaw, NormalForcePressureScaledSeries) {
@@ -31,8 +35,8 @@ TEST(ContactLaw, NormalForcePressureScaledSeries) {
   const double k1 = 2 * law.k * law.sigma0 * r1 * r1, k2 = 2 * law.k * law.sigma0 * r2 * r2;
   const Vec3 expected = seriesStiffness(k1, k2) * delta * dir.normalized();
   EXPECT_EQ(e.contactCount(), 1u);
-  EXPECT_LT((e.particles().force[1] - expected).norm(), 1e-9 * expected.norm());
-  EXPECT_LT((e.particles().force[0] + expected).norm(), 1e-9 * expected.norm());
+  EXPECT_LT((e.particles().force[second(e)] - expected).norm(), 1e-9 * expected.norm());
+  EXPECT_LT((e.particles().force[first(e)] + expected).norm(), 1e-9 * expected.norm());
   EXPECT_NEAR(e.elasticEnergy(), 0.5 * seriesStiffness(k1, k2) * delta * delta, 1e-9 * e.elasticEnergy());
 }
 
@@ -42,7 +46,7 @@ TEST(ContactLaw, NormalForceHarmonicMeanIsTwiceSeries) {
   const double delta = 3e-7;
   Engine e = pair(law, delta, Vec3::UnitZ());
   const double k1 = 2 * law.k * law.sigma0 * r1 * r1, k2 = 2 * law.k * law.sigma0 * r2 * r2;
-  EXPECT_NEAR(e.particles().force[1].z(), 2 * seriesStiffness(k1, k2) * delta, 1e-9 * e.particles().force[1].z());
+  EXPECT_NEAR(e.particles().force[second(e)].z(), 2 * seriesStiffness(k1, k2) * delta, 1e-9 * e.particles().force[second(e)].z());
 }
 
 TEST(ContactLaw, NormalForceYoungLawIsYadeKn) {
@@ -53,13 +57,13 @@ TEST(ContactLaw, NormalForceYoungLawIsYadeKn) {
   Engine e = pair(law, delta, Vec3::UnitX());
   // YADE's FrictPhys: k_n = 2·E1·R1·E2·R2 / (E1·R1 + E2·R2).
   const double kn = 2 * law.youngModulus * r1 * law.youngModulus * r2 / (law.youngModulus * (r1 + r2));
-  EXPECT_NEAR(e.particles().force[1].x(), kn * delta, 1e-9 * kn * delta);
+  EXPECT_NEAR(e.particles().force[second(e)].x(), kn * delta, 1e-9 * kn * delta);
 }
 
 TEST(ContactLaw, NoForceWithoutOverlap) {
   Engine e = pair(test::law(), -1e-7, Vec3::UnitX());
   EXPECT_EQ(e.contactCount(), 0u);
-  EXPECT_EQ(e.particles().force[0].norm(), 0.0);
+  EXPECT_EQ(e.particles().force[first(e)].norm(), 0.0);
 }
 
 // A frictionless head-on collision without damping: the kinetic energy after separation equals the one
@@ -68,14 +72,14 @@ double collisionEnergyError(double dtFraction) {
   ContactParams law = test::law(false, 0);
   EngineSettings s = test::settings(2650, 0.0);
   Engine probe = pair(law, -1e-6, Vec3::UnitX(), s);
-  const double m1 = probe.particles().mass[0], m2 = probe.particles().mass[1];
+  const double m1 = probe.particles().mass[first(probe)], m2 = probe.particles().mass[second(probe)];
   const double kn = seriesStiffness(probe.particles().stiffness[0], probe.particles().stiffness[1]);
   const double contactTime = M_PI * std::sqrt(m1 * m2 / (m1 + m2) / kn);
   s.fixedTimeStep = contactTime * dtFraction;
   Engine e = pair(law, -1e-6, Vec3::UnitX(), s);
   const double speed = 1e-3;  // approach speed [m/s]: a 1 µm gap closes in 1 ms
-  e.setVelocity(0, Vec3(speed, 0, 0));
-  e.setVelocity(1, Vec3(-speed * m1 / m2, 0, 0));
+  e.setVelocity(first(e), Vec3(speed, 0, 0));
+  e.setVelocity(second(e), Vec3(-speed * m1 / m2, 0, 0));
   const double before = 0.5 * (m1 * speed * speed + m2 * std::pow(speed * m1 / m2, 2));
   bool touched = false;
   for (int k = 0; k < 10000000; ++k) {
@@ -119,14 +123,15 @@ TEST(ContactLaw, ShearForceGrowsThenSaturatesAtCoulombCap) {
   bool sliding = false;
   for (int k = 1; k <= 4000; ++k) {
     e.step();
-    const double fs = std::abs(p.force[1].y());
+    const double fs = std::abs(p.force[second(e)].y());
     const double elastic = kt * gammaDot * arm * e.time();  // before the cap
     if (elastic < 0.98 * cap) {
       EXPECT_NEAR(fs, elastic, 0.01 * elastic + 1e-18) << "step " << k;
     } else if (elastic > 1.02 * cap) {
       sliding = true;
       const Vec3 fsVec = e.contactList().shearForce[0];
-      const double fn = p.force[1].dot(e.particles().x[1] - e.particles().x[0]) / (e.particles().x[1] - e.particles().x[0]).norm();
+      const Vec3 branch = p.x[second(e)] - p.x[first(e)];
+      const double fn = p.force[second(e)].dot(branch) / branch.norm();
       EXPECT_NEAR(fsVec.norm(), std::tan(20 * M_PI / 180) * fn, 1e-9 * cap) << "step " << k;
     }
   }
@@ -141,7 +146,7 @@ TEST(ContactLaw, RollingMomentSaturatesAtCap) {
   const double delta = 2e-7;
   Engine e = pair(law, delta, Vec3::UnitX(), s);
   const double spin = 1e-3;  // [rad/s] about z, perpendicular to the contact normal
-  e.setVelocity(1, Vec3::Zero(), Vec3(0, 0, spin));
+  e.setVelocity(second(e), Vec3::Zero(), Vec3(0, 0, spin));
   const auto& p = e.particles();
   const double kn = seriesStiffness(p.stiffness[0], p.stiffness[1]);
   const double kr = law.alphaR * law.shearRatio * kn * r1 * r2;
@@ -168,12 +173,12 @@ TEST(ContactLaw, TwistingMomentSaturatesAtCap) {
   s.fixedTimeStep = 1e-3;
   const double delta = 2e-7;
   Engine e = pair(law, delta, Vec3::UnitX(), s);
-  e.setVelocity(1, Vec3::Zero(), Vec3(1e-3, 0, 0));  // spin about the normal
+  e.setVelocity(second(e), Vec3::Zero(), Vec3(1e-3, 0, 0));  // spin about the normal
   const double kn = seriesStiffness(e.particles().stiffness[0], e.particles().stiffness[1]);
   const double cap = law.etaTw * kn * delta * std::min(r1, r2);
   e.run(40000);
   EXPECT_NEAR(std::abs(e.contactList().twistingMoment[0]), cap, 1e-6 * cap);
-  EXPECT_NEAR(std::abs(e.particles().torque[1].x()), cap, 1e-6 * cap);
+  EXPECT_NEAR(std::abs(e.particles().torque[second(e)].x()), cap, 1e-6 * cap);
 }
 
 TEST(ContactLaw, WithoutRollingTheLawKeepsNoRollingHistory) {

@@ -100,11 +100,9 @@ TEST(Engine, ResultsDoNotDependOnParticleOrder) {
   runCyclic(fwd, 300, 0.004, 0.05);
   runCyclic(rev, 300, 0.004, 0.05);
   EXPECT_LT((fwd.stress() - rev.stress()).norm(), 1e-9 * fwd.stress().norm());
-  const std::size_t n = p.size();
   double worst = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = n - 1 - i;
-    ASSERT_EQ(fwd.particles().id[i], rev.particles().id[k]);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t k = rev.indexOf(fwd.particles().id[i]);
     worst = std::max(worst, (fwd.particles().x[i] - rev.particles().x[k]).norm());
   }
   EXPECT_LT(worst, 1e-9 * p.radius[0]);

@@ -31,9 +31,9 @@ void expectContactThrough(const Mat3& h, const Vec3i& n) {
   e.prepare();
   ASSERT_EQ(e.contactCount(), 1u) << "shift " << n.transpose();
   const double kn = 0.5 * e.particles().stiffness[0];
-  const Vec3 onA = e.particles().force[0];
+  const Vec3 onA = e.particles().force[e.indexOf(1)];
   EXPECT_LT((onA + kn * delta * dir).norm(), 1e-9 * kn * delta) << "shift " << n.transpose();
-  EXPECT_LT((e.particles().force[1] + onA).norm(), 1e-12 * kn * delta);
+  EXPECT_LT((e.particles().force[e.indexOf(2)] + onA).norm(), 1e-12 * kn * delta);
 }
 
 TEST(PeriodicCell, ContactsAcrossEveryFaceEdgeAndCornerOfACube) {
@@ -144,6 +144,7 @@ TEST(ContactList, AffineFlowWithoutContactsLeavesFluctuationsZero) {
   Mat3 l;
   l << 1e-4, 2e-4, 0, 0, -3e-4, 1e-4, -1e-4, 0, 2e-4;
   e.setVelocityGradient(l / e.timeStep() * 0.01);
+  e.prepare();
   const std::vector<Vec3> s0 = e.particles().s;
   e.run(2000);
   ASSERT_EQ(e.contactCount(), 0u);

@@ -1,0 +1,14 @@
+# io: the campaign schema (unit tests of the loader, and the bad-input suite through the real binary).
+sgf_unit_test(test_io_campaign SOURCES test_campaign.cc LIBS sgf_io sgf_hdf5 LABELS unit)
+target_compile_definitions(test_io_campaign PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SGF_MC_BINARY="$<TARGET_FILE:sgf-mc>")
+
+sgf_unit_test(test_io_bad_input SOURCES test_bad_input.cc LIBS sgf_io sgf_hdf5 LABELS unit)
+target_compile_definitions(test_io_bad_input PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SGF_MC_BINARY="$<TARGET_FILE:sgf-mc>")
+add_dependencies(test_io_bad_input sgf-mc)
+
+sgf_unit_test(test_io_run_mpi SOURCES test_run_mpi.cc LIBS sgf_io sgf_hdf5 LABELS mpi)
+target_compile_definitions(test_io_run_mpi PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SGF_MC_BINARY="$<TARGET_FILE:sgf-mc>" SGF_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_io_run_mpi sgf-mc)

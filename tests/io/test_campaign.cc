@@ -1,0 +1,380 @@
+// loadCampaign on good files: defaults filled in, units converted, paths resolved, and the plan's
+// cost estimate against METHOD.md §2's table.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "Campaign.h"
+#include "CampaignPlan.h"
+#include "CampaignStoreCheck.h"
+#include "Error.h"
+#include "IoTestSupport.h"
+#include "RandomStream.h"
+#include "YamlSchema.h"
+
+namespace sgf {
+namespace {
+
+using test::TempDir;
+
+CampaignSpec load(const TempDir& dir, const std::string& text, const LoadOptions& options = {}) {
+  return loadCampaign(dir.write("campaign.yaml", text), options);
+}
+
+TEST(Campaign, MinimalFileTakesEveryDefault) {
+  TempDir dir;
+  const CampaignSpec s = load(dir, "schema: 1\n");
+  EXPECT_EQ(s.schema, 1);
+  EXPECT_EQ(s.name, "campaign");  // the file's stem
+  EXPECT_EQ(s.type, CampaignType::Sweep);
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.storePath, dir.file("campaign.h5"));
+  EXPECT_EQ(s.sourceText, "schema: 1\n");
+
+  // The built-in Ottawa F65, sizes converted from mm to m.
+  EXPECT_EQ(s.material.name, "Ottawa F65");
+  ASSERT_EQ(s.material.sieveSize.size(), 20u);
+  EXPECT_DOUBLE_EQ(s.material.sieveSize.front(), 0.0803e-3);
+  EXPECT_DOUBLE_EQ(s.material.sieveSize.back(), 0.3667e-3);
+  EXPECT_DOUBLE_EQ(s.material.percentFiner.front(), 0);
+  EXPECT_DOUBLE_EQ(s.material.percentFiner.back(), 100);
+  EXPECT_DOUBLE_EQ(s.material.specificGravity, 2.648);
+  ASSERT_TRUE(s.material.eMax && s.material.eMin);
+  EXPECT_DOUBLE_EQ(*s.material.eMax, 0.78);
+
+  ASSERT_EQ(s.sample.cov.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.sample.cov[0].value, 0.05);
+  EXPECT_TRUE(s.sample.cov[0].perSieve.empty());
+  EXPECT_EQ(s.sample.realizations, 10);
+  EXPECT_EQ(s.sample.particles, 3000);
+  EXPECT_EQ(s.sample.cellPolicy, CellPolicy::Particles);
+  EXPECT_DOUBLE_EQ(s.sample.cellSize, 4e-3);
+  EXPECT_EQ(s.sample.drawing, SizeDrawing::Mass);
+  EXPECT_DOUBLE_EQ(s.sample.dFines, 0.075e-3);
+
+  EXPECT_EQ(s.contact.law, StiffnessLaw::PressureScaled);
+  EXPECT_DOUBLE_EQ(s.contact.k, 2e7);
+  EXPECT_DOUBLE_EQ(s.contact.frictionDeg, 15);
+  EXPECT_DOUBLE_EQ(s.contact.alphaR, 3);
+  EXPECT_DOUBLE_EQ(s.contact.etaR, 0.1);
+  EXPECT_DOUBLE_EQ(s.contact.shearRatio, 0.2);
+  EXPECT_TRUE(s.contact.rolling);
+  EXPECT_FALSE(s.contact.twisting);
+
+  EXPECT_DOUBLE_EQ(s.consolidation.sigma0, 1e5);
+  EXPECT_DOUBLE_EQ(s.consolidation.e0, 0.608);
+  EXPECT_DOUBLE_EQ(s.consolidation.initialFrictionDeg, 30);
+  EXPECT_DOUBLE_EQ(s.consolidation.pressureTolerance, 0.01);
+  EXPECT_DOUBLE_EQ(s.consolidation.unbalancedTolerance, 1e-3);
+
+  EXPECT_EQ(s.test.csa, (std::vector<double>{0.001, 0.002, 0.004}));
+  EXPECT_DOUBLE_EQ(s.test.frequency, 0.0083);
+  EXPECT_EQ(s.test.timeScaling, TimeScaling::None);
+  EXPECT_EQ(s.test.maxCycles, 200);
+  EXPECT_EQ(s.test.cyclesAfterFirst, 3);
+  EXPECT_DOUBLE_EQ(s.test.deltaF, 0.05);
+  EXPECT_DOUBLE_EQ(s.test.pressureRatio, 0.05);
+  EXPECT_EQ(s.test.nuCriterion, NuCriterion::Degradation);
+
+  EXPECT_DOUBLE_EQ(s.numerics.density, 1e13);
+  EXPECT_DOUBLE_EQ(s.numerics.damping, 0.2);
+  EXPECT_DOUBLE_EQ(s.numerics.timeStepFactor, 0.5);
+  EXPECT_DOUBLE_EQ(s.numerics.fixedTimeStep, 0);
+  EXPECT_EQ(s.outputs.historyPerCycle, 0);
+  EXPECT_DOUBLE_EQ(s.checkpoint.interval, 600);
+  EXPECT_EQ(s.samples(), 10u);
+  EXPECT_EQ(s.tests(), 30u);
+}
+
+TEST(Campaign, DefaultsEqualTheEngineDefaults) {
+  // The engine's own defaults (except density, which the spec scales) are the paper's calibrated set:
+  // a campaign that says nothing must reproduce them.
+  TempDir dir;
+  const CampaignSpec s = load(dir, "schema: 1\n");
+  const ContactParams engine, mine = contactParams(s);
+  EXPECT_EQ(mine.law, engine.law);
+  EXPECT_EQ(mine.k, engine.k);
+  EXPECT_EQ(mine.sigma0, engine.sigma0);
+  EXPECT_EQ(mine.youngModulus, engine.youngModulus);
+  EXPECT_EQ(mine.combination, engine.combination);
+  EXPECT_EQ(mine.shearRatio, engine.shearRatio);
+  EXPECT_EQ(mine.frictionDeg, engine.frictionDeg);
+  EXPECT_EQ(mine.rolling, engine.rolling);
+  EXPECT_EQ(mine.alphaR, engine.alphaR);
+  EXPECT_EQ(mine.etaR, engine.etaR);
+  EXPECT_EQ(mine.twisting, engine.twisting);
+  EXPECT_EQ(mine.alphaTw, engine.alphaTw);
+  EXPECT_EQ(mine.etaTw, engine.etaTw);
+  const EngineSettings defaults, settings = engineSettings(s);
+  EXPECT_EQ(settings.density, 1e13);
+  EXPECT_EQ(settings.damping, defaults.damping);
+  EXPECT_EQ(settings.timeStepFactor, defaults.timeStepFactor);
+  EXPECT_EQ(settings.fixedTimeStep, defaults.fixedTimeStep);
+  EXPECT_EQ(settings.skinFactor, defaults.skinFactor);
+}
+
+TEST(Campaign, ConvertsUnitsIntoEngineTypes) {
+  TempDir dir;
+  const CampaignSpec s = load(dir, R"(schema: 1
+contact:
+  law: young
+  k_per_m: 3.5e7
+  young_modulus_MPa: 150
+  combination: harmonic_mean
+  shear_ratio: 0.25
+  friction_deg: 20
+  rolling: false
+  alpha_r: 2
+  eta_r: 0.3
+  twisting: true
+  alpha_tw: 0.5
+  eta_tw: 0.2
+consolidation:
+  sigma0_kPa: 200
+  e0: 0.604
+numerics:
+  density_kg_m3: 2.0e12
+  damping: 0.1
+  time_step_factor: 0.3
+  fixed_time_step_s: 1.0e-3
+  skin_factor: 0.5
+test:
+  csa_percent: [0.05, 0.1]
+  frequency_Hz: 0.1
+sample:
+  cell_size_mm: 2.5
+  d_fines_mm: 0.1
+)");
+  const ContactParams p = contactParams(s);
+  EXPECT_EQ(p.law, StiffnessLaw::Young);
+  EXPECT_DOUBLE_EQ(p.k, 3.5e7);
+  EXPECT_DOUBLE_EQ(p.youngModulus, 1.5e8);
+  EXPECT_DOUBLE_EQ(p.sigma0, 2e5);
+  EXPECT_EQ(p.combination, StiffnessCombination::HarmonicMean);
+  EXPECT_DOUBLE_EQ(p.shearRatio, 0.25);
+  EXPECT_DOUBLE_EQ(p.frictionDeg, 20);
+  EXPECT_FALSE(p.rolling);
+  EXPECT_DOUBLE_EQ(p.alphaR, 2);
+  EXPECT_DOUBLE_EQ(p.etaR, 0.3);
+  EXPECT_TRUE(p.twisting);
+  EXPECT_DOUBLE_EQ(p.alphaTw, 0.5);
+  EXPECT_DOUBLE_EQ(p.etaTw, 0.2);
+  const EngineSettings e = engineSettings(s);
+  EXPECT_DOUBLE_EQ(e.density, 2e12);
+  EXPECT_DOUBLE_EQ(e.damping, 0.1);
+  EXPECT_DOUBLE_EQ(e.timeStepFactor, 0.3);
+  EXPECT_DOUBLE_EQ(e.fixedTimeStep, 1e-3);
+  EXPECT_DOUBLE_EQ(e.skinFactor, 0.5);
+  EXPECT_DOUBLE_EQ(s.consolidation.e0, 0.604);
+  EXPECT_EQ(s.test.csa, (std::vector<double>{0.0005, 0.001}));
+  EXPECT_DOUBLE_EQ(s.sample.cellSize, 2.5e-3);
+  EXPECT_DOUBLE_EQ(s.sample.dFines, 1e-4);
+}
+
+TEST(Campaign, InlinePsdAndPerSieveCov) {
+  TempDir dir;
+  const CampaignSpec s = load(dir, R"(schema: 1
+material:
+  name: two-size sand
+  psd: [[0.1, 0], [0.2, 40], [0.4, 100]]
+sample:
+  cov: [0, [0.1, 0.05, 0], 0.02]
+  realizations: 3e1
+)");
+  EXPECT_EQ(s.material.name, "two-size sand");
+  EXPECT_EQ(s.material.source, "inline");
+  EXPECT_EQ(s.material.sieveSize, (std::vector<double>{0.1e-3, 0.2e-3, 0.4e-3}));
+  EXPECT_EQ(s.material.percentFiner, (std::vector<double>{0, 40, 100}));
+  ASSERT_EQ(s.sample.cov.size(), 3u);
+  EXPECT_EQ(s.sample.cov[1].perSieve, (std::vector<double>{0.1, 0.05, 0}));
+  EXPECT_DOUBLE_EQ(s.sample.cov[1].seedKey(), 0.05);  // the mean over the sieves
+  EXPECT_DOUBLE_EQ(s.sample.cov[1].at(0), 0.1);
+  EXPECT_DOUBLE_EQ(s.sample.cov[2].at(1), 0.02);
+  EXPECT_EQ(s.sample.realizations, 30);
+  EXPECT_EQ(s.tests(), 3u * 30u * 3u);
+}
+
+TEST(Campaign, PathsAreRelativeToTheCampaignFolder) {
+  TempDir dir;
+  dir.write("jobs/sands/mine.yaml", "name: my sand\npsd:\n  - [0.1, 0]\n  - [0.3, 100]\nspecific_gravity: 2.7\n");
+  const std::string path = dir.write("jobs/c.yaml", "schema: 1\nmaterial: {file: sands/mine.yaml}\n"
+                                                     "campaign: {name: c1, output: out/store.h5}\n");
+  std::filesystem::create_directories(dir.path() / "jobs/out");
+  const CampaignSpec s = loadCampaign(path);
+  EXPECT_EQ(s.material.name, "my sand");
+  EXPECT_EQ(s.material.source, dir.file("jobs/sands/mine.yaml"));
+  EXPECT_DOUBLE_EQ(s.material.specificGravity, 2.7);
+  EXPECT_EQ(s.name, "c1");
+  EXPECT_EQ(s.storePath, dir.file("jobs/out/store.h5"));
+
+  // --output is relative to the working directory, i.e. taken as given.
+  const CampaignSpec o = loadCampaign(path, LoadOptions{dir.file("elsewhere.h5")});
+  EXPECT_EQ(o.storePath, dir.file("elsewhere.h5"));
+}
+
+TEST(Campaign, ExamplesLoad) {
+  const CampaignSpec q = loadCampaign(SGF_SOURCE_DIR "/jobs/examples/quick.yaml");
+  EXPECT_EQ(q.name, "quick");
+  EXPECT_EQ(q.sample.particles, 300);
+  ASSERT_EQ(q.sample.cov.size(), 2u);
+  EXPECT_EQ(q.sample.cov[1].value, 0.05);
+  EXPECT_EQ(q.sample.realizations, 3);
+  EXPECT_EQ(q.test.csa, (std::vector<double>{0.002, 0.004}));
+  EXPECT_EQ(q.tests(), 12u);
+  EXPECT_EQ(q.test.timeScaling, TimeScaling::Frequency);
+  EXPECT_EQ(q.storePath, std::string(SGF_SOURCE_DIR) + "/jobs/examples/quick.h5");
+
+  const CampaignSpec c = loadCampaign(SGF_SOURCE_DIR "/jobs/examples/consolidation.yaml");
+  EXPECT_EQ(c.sample.particles, 1000);
+  EXPECT_DOUBLE_EQ(c.consolidation.sigma0, 1e5);
+  EXPECT_DOUBLE_EQ(c.consolidation.e0, 0.608);
+  EXPECT_EQ(c.material.name, "Ottawa F65");
+  EXPECT_TRUE(c.outputs.packings);
+}
+
+TEST(CampaignPlan, CostMatchesMethodTable) {
+  // METHOD.md §2: σ0 = 100 kPa, ρ = 1e13, r_min = 0.04 mm, c = 0.5, f = 0.0083 Hz.
+  TempDir dir;
+  const CampaignSpec pressure = load(dir, "schema: 1\n");
+  const CampaignPlan p = planCampaign(pressure);
+  EXPECT_NEAR(p.minRadius, 0.04015e-3, 1e-9);
+  EXPECT_NEAR(p.timeStep, 7.1e-3, 0.1e-3);
+  EXPECT_NEAR(p.stepsPerCycle, 17000, 300);
+
+  const CampaignSpec at200 = load(dir, "schema: 1\nconsolidation: {sigma0_kPa: 200}\n");
+  EXPECT_NEAR(planCampaign(at200).stepsPerCycle, 24000, 400);
+
+  const CampaignSpec young = load(dir, "schema: 1\ncontact: {law: young, young_modulus_MPa: 200}\n");
+  const CampaignPlan y = planCampaign(young);
+  EXPECT_NEAR(y.timeStep, 4.5e-3, 0.05e-3);
+  EXPECT_NEAR(y.stepsPerCycle, 27000, 400);
+
+  EXPECT_EQ(p.tests, 30u);
+  EXPECT_DOUBLE_EQ(p.typicalCycles, 20);
+  EXPECT_DOUBLE_EQ(p.particleStepsUpper, 30 * 3000 * p.stepsPerCycle * 200);
+  EXPECT_DOUBLE_EQ(p.coreSecondsTypical, p.particleStepsTypical / 6e6);
+  EXPECT_NEAR(p.d50, 0.199e-3, 0.002e-3);
+  ASSERT_EQ(p.exampleSeeds.size(), 3u);
+  EXPECT_EQ(p.exampleSeeds[0].first, "psd");
+  EXPECT_EQ(p.exampleSeeds[0].second, streamSeed(1, "psd", 0.05, 0));
+}
+
+TEST(CampaignPlan, TimeScalingHitsTheTargetAtTheLargestCsa) {
+  TempDir dir;
+  const CampaignSpec f = load(dir, "schema: 1\ntest: {time_scaling: frequency, target_inertial_number: 5.0e-4}\n");
+  const CampaignPlan pf = planCampaign(f);
+  EXPECT_NEAR(pf.peakInertialNumber.back(), 5e-4, 1e-12);
+  EXPECT_NEAR(pf.peakInertialNumber.front(), 5e-4 / 4, 1e-12);
+  EXPECT_GT(pf.frequency, 0.0083);
+
+  const CampaignSpec d = load(dir, "schema: 1\ntest: {time_scaling: density, target_inertial_number: 2.0e-4}\n");
+  const CampaignPlan pd = planCampaign(d);
+  EXPECT_NEAR(pd.peakInertialNumber.back(), 2e-4, 1e-12);
+  EXPECT_DOUBLE_EQ(pd.frequency, 0.0083);
+  EXPECT_LT(pd.testDensity, 1e13);
+}
+
+TEST(CampaignPlan, CellPolicies) {
+  TempDir dir;
+  const CampaignSpec fixed = load(dir, "schema: 1\nsample: {cell_policy: fixed_cell, cell_size_mm: 4}\n");
+  const CampaignPlan pf = planCampaign(fixed);
+  EXPECT_TRUE(pf.particlesEstimated);
+  // METHOD.md §1: "about 17,000 Ottawa F65 grains" in a 4 mm cell; the bin estimate is rough.
+  EXPECT_GT(pf.particles, 5000);
+  EXPECT_LT(pf.particles, 40000);
+  const CampaignSpec both =
+      load(dir, "schema: 1\nsample: {cell_policy: fixed_cell_and_count, cell_size_mm: 4, particles: 3000}\n");
+  const CampaignPlan pb = planCampaign(both);
+  EXPECT_EQ(pb.particles, 3000);
+  EXPECT_GT(pb.sizeScale, 1.2);  // fewer, larger grains fill the same cell
+  EXPECT_NEAR(pb.sizeScale, std::cbrt(pf.particles / 3000), 1e-4);  // N was rounded
+}
+
+TEST(CampaignStore, SameCampaignIsAcceptedAndUntouched) {
+  TempDir dir;
+  const std::string text = "schema: 1\ncampaign: {name: s}\n";
+  const CampaignSpec spec = load(dir, text);
+  EXPECT_EQ(inspectStore(spec), StoreState::Absent);
+  for (bool variable : {false, true}) {
+    test::writeStore(spec.storePath, &spec.sourceText, variable);
+    const std::string before = test::readText(spec.storePath);
+    EXPECT_EQ(inspectStore(spec), StoreState::SameCampaign);
+    EXPECT_EQ(test::readText(spec.storePath), before);
+  }
+  const std::string other = text + "# edited\n";
+  test::writeStore(spec.storePath, &other);
+  try {
+    inspectStore(spec);
+    FAIL() << "a store of another campaign was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("different campaign"), std::string::npos) << e.what();
+  }
+}
+
+// README.md's reference table is written by hand: it must list every key of the schema, and no other.
+TEST(Campaign, ReadmeTableListsEveryKey) {
+  const std::string readme = test::readText(SGF_SOURCE_DIR "/README.md");
+  const std::size_t begin = readme.find("<!-- campaign-reference -->");
+  const std::size_t end = readme.find("<!-- /campaign-reference -->");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  std::set<std::string> documented;
+  std::istringstream lines(readme.substr(begin, end - begin));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::string cell = line.substr(1, line.find('|', 1) - 1);
+    for (std::size_t a = cell.find('`'); a != std::string::npos; a = cell.find('`', cell.find('`', a + 1) + 1))
+      documented.insert(cell.substr(a + 1, cell.find('`', a + 1) - a - 1));
+  }
+  const std::vector<std::string> keys = campaignKeyPaths();
+  for (const std::string& key : keys) EXPECT_TRUE(documented.count(key)) << key << " is not in README.md";
+  for (const std::string& key : documented)
+    EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key << " is documented but not in the schema";
+}
+
+TEST(Campaign, ReadmeExampleIsValid) {
+  const std::string readme = test::readText(SGF_SOURCE_DIR "/README.md");
+  const std::size_t section = readme.find("<!-- campaign-reference -->");
+  const std::size_t begin = readme.find("```yaml\n", section) + 8;
+  const std::size_t end = readme.find("```", begin);
+  ASSERT_LT(begin, end);
+  TempDir dir;
+  const CampaignSpec s = load(dir, readme.substr(begin, end - begin));
+  EXPECT_EQ(s.name, "ottawa-200kPa");
+  EXPECT_EQ(s.tests(), 3u * 50u * 3u);
+}
+
+TEST(YamlSchema, Suggestions) {
+  const std::vector<std::string> keys = {"friction_deg", "sigma0_kPa", "e0", "frequency_Hz"};
+  EXPECT_EQ(yaml::nearest("frction_deg", keys), "friction_deg");
+  EXPECT_EQ(yaml::nearest("friciton_deg", keys), "friction_deg");  // a swap is one edit
+  EXPECT_EQ(yaml::nearest("sigma0", keys), "sigma0_kPa");
+  EXPECT_EQ(yaml::nearest("Frequency_hz", keys), "frequency_Hz");
+  EXPECT_EQ(yaml::nearest("e1", keys), "e0");
+  EXPECT_FALSE(yaml::nearest("colour", keys));
+}
+
+TEST(YamlSchema, RangesPrintThemselves) {
+  EXPECT_EQ(yaml::Range::closed(0, 100, "%").text(), "a number in [0, 100] %");
+  EXPECT_EQ((yaml::Range{0, 1, false, true, ""}).text(), "a number in [0, 1)");
+  EXPECT_EQ(yaml::Range::positive().text(), "a number > 0");
+  EXPECT_EQ(yaml::formatNumber(0.05), "0.05");
+}
+
+TEST(Campaign, ParseCampaignFromMemoryThrowsBadInput) {
+  try {
+    parseCampaign("mem.yaml", "schema: 1\nschema: 1\n");
+    FAIL() << "a duplicate key was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_EQ(std::string(e.what()),
+              "mem.yaml:2:1: schema: duplicate key (first at line 1, column 1); accepted: each key once per map");
+  }
+}
+
+}  // namespace
+}  // namespace sgf

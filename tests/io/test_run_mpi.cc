@@ -1,0 +1,44 @@
+// The run verb under mpirun at a fixed rank count (2): the plan is printed once, by rank 0, and bad
+// input ends every rank with code 2 instead of leaving one waiting.
+#include <gtest/gtest.h>
+
+#include "IoTestSupport.h"
+
+namespace sgf {
+namespace {
+
+std::string mpirun() {
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " + test::quote(SGF_MPIEXEC) + " -n 2";
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(RunVerbMpi, QuickExamplePrintsThePlanOnce) {
+  test::TempDir dir;
+  const test::RunResult r = test::run(dir.path(), test::quote(SGF_SOURCE_DIR "/jobs/examples/quick.yaml"), mpirun());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(occurrences(r.out, "campaign quick (sweep, schema 1)"), 1u) << r.out;
+  EXPECT_NE(r.out.find("12 tests"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("on 2 ranks"), std::string::npos) << r.out;
+  EXPECT_EQ(occurrences(r.err, "the farm (issue 7) is not built yet"), 1u) << r.err;
+  EXPECT_TRUE(test::snapshot(dir.path()).empty());
+}
+
+TEST(RunVerbMpi, BadInputEndsEveryRankWithCodeTwo) {
+  test::TempDir dir;
+  dir.write("campaign.yaml", "schema: 1\ntest: {max_cycle: 10}\n");
+  const auto before = test::snapshot(dir.path());
+  const test::RunResult r = test::run(dir.path(), "campaign.yaml", mpirun());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(occurrences(r.err, "campaign.yaml:2:8: test.max_cycle: unknown key"), 1u) << r.err;
+  EXPECT_NE(r.err.find("did you mean 'max_cycles'?"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("sgf-mc: ", 0), 0u) << "the first line must be ours: " << r.err;
+  EXPECT_EQ(test::snapshot(dir.path()), before);
+}
+
+}  // namespace
+}  // namespace sgf
