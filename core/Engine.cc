@@ -11,7 +11,6 @@ namespace sgf {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-inline double sgn(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 }  // namespace
 
 Engine::Engine(const PeriodicCell& cell, const EngineSettings& settings, const ContactParams& law)
@@ -171,23 +170,27 @@ void Engine::step() {
 
   // 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
   double kinetic = 0, damped = 0;
+  const double halfDt = 0.5 * dt;
+  const auto damp = [lambda, dt, halfDt, &damped](double& vel, double f, double invM) {
+    const double fd = -std::copysign(lambda * std::abs(f), vel + halfDt * f * invM);
+    const double next = vel + dt * (f + fd) * invM;
+    damped -= fd * 0.5 * (vel + next) * dt;
+    vel = next;
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    const double invM = 1.0 / p_.mass[i], invI = 1.0 / p_.inertia[i];
+    const double m = p_.mass[i], inertia = p_.inertia[i];
+    const double invM = 1.0 / m, invI = 1.0 / inertia;
     Vec3& v = p_.v[i];
     Vec3& w = p_.omega[i];
     const Vec3& f = p_.force[i];
     const Vec3& t = p_.torque[i];
-    for (int k = 0; k < 3; ++k) {
-      const double fd = -lambda * std::abs(f[k]) * sgn(v[k] + 0.5 * dt * f[k] * invM);
-      const double vNew = v[k] + dt * (f[k] + fd) * invM;
-      damped -= fd * 0.5 * (v[k] + vNew) * dt;
-      v[k] = vNew;
-      const double td = -lambda * std::abs(t[k]) * sgn(w[k] + 0.5 * dt * t[k] * invI);
-      const double wNew = w[k] + dt * (t[k] + td) * invI;
-      damped -= td * 0.5 * (w[k] + wNew) * dt;
-      w[k] = wNew;
-    }
-    kinetic += 0.5 * (p_.mass[i] * v.squaredNorm() + p_.inertia[i] * w.squaredNorm());
+    damp(v[0], f[0], invM);
+    damp(v[1], f[1], invM);
+    damp(v[2], f[2], invM);
+    damp(w[0], t[0], invI);
+    damp(w[1], t[1], invI);
+    damp(w[2], t[2], invI);
+    kinetic += 0.5 * (m * v.squaredNorm() + inertia * w.squaredNorm());
   }
 
   // 2. Cell and positions.
