@@ -36,7 +36,12 @@ void Engine::addParticle(const Vec3& x, double radius, std::uint64_t id) {
   solidVolume_ += volume;
   list_.rowStart.clear();  // the list no longer matches the particles
   forcesValid_ = false;
-  updateTimeStep();
+  // The critical step is a minimum over particles: fold this one in (a full update per add is O(N²)).
+  if (settings_.fixedTimeStep > 0) dt_ = settings_.fixedTimeStep;
+  else {
+    const double own = settings_.timeStepFactor * radius * std::sqrt(2 * radius * settings_.density / p_.stiffness[i]);
+    dt_ = i == 0 ? own : std::min(dt_, own);
+  }
 }
 
 void Engine::setVelocity(std::size_t index, const Vec3& v, const Vec3& omega) {
