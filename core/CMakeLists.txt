@@ -1,5 +1,6 @@
 # core: the DEM engine. Eigen and GSL only; never MPI, HDF5 or YAML (DESIGN.md).
 add_library(sgf_core STATIC
+  Consolidation.cc
   ContactList.cc
   Engine.cc
   IsotropicCompression.cc

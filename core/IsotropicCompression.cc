@@ -21,6 +21,10 @@ CompressionResult compressIsotropically(Engine& engine, const CompressionOptions
       const double strain = stiffness > 0 ? o.gain * error / stiffness : -o.maxStrainPerStep;
       l(a, a) = std::clamp(strain, -o.maxStrainPerStep, o.maxStrainPerStep) / engine.timeStep();
     }
+    if (o.stopAtVoidRatio > 0 && engine.voidRatio() <= o.stopAtVoidRatio) {
+      result.reachedVoidRatio = true;
+      break;
+    }
     if (within && k % o.checkInterval == 0 && engine.unbalancedForceRatio() <= o.unbalancedTolerance) {
       result.converged = true;
       break;

@@ -17,6 +17,7 @@ struct CompressionOptions {
   double unbalancedTolerance = 1e-3; // unbalanced-force ratio
   std::uint64_t maxSteps = 2'000'000;
   std::uint64_t checkInterval = 100; // steps between stiffness updates and equilibrium checks
+  double stopAtVoidRatio = 0;        // > 0: stop as soon as e ≤ this (friction reduction to a target e0)
 };
 
 struct CompressionResult {
@@ -25,6 +26,7 @@ struct CompressionResult {
   double voidRatio = 0;
   double unbalanced = 0;
   bool converged = false;
+  bool reachedVoidRatio = false;  // stopped by stopAtVoidRatio
 };
 
 CompressionResult compressIsotropically(Engine& engine, const CompressionOptions& options);

@@ -1,0 +1,91 @@
+#include "Consolidation.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "Error.h"
+#include "IsotropicCompression.h"
+
+namespace sgf {
+
+namespace {
+
+CompressionOptions servo(const ConsolidationOptions& o) {
+  CompressionOptions c;
+  c.targetPressure = o.sigma0;
+  c.pressureTolerance = o.pressureTolerance;
+  c.unbalancedTolerance = o.unbalancedTolerance;
+  c.maxStrainPerStep = o.maxStrainPerStep;
+  c.maxSteps = o.maxStepsPerStage;
+  return c;
+}
+
+[[noreturn]] void outOfReach(const ConsolidationOptions& o, double reached, const std::string& why) {
+  std::ostringstream os;
+  os.precision(4);
+  os << "target void ratio e0 = " << o.targetVoidRatio << " is out of reach: e = " << reached << " " << why;
+  throw Error(ErrorKind::Physical, os.str());
+}
+
+void settle(Engine& e, const ConsolidationOptions& o) {
+  e.setVelocityGradient(Mat3::Zero());
+  for (std::uint64_t k = 0; k < o.maxStepsPerStage; k += 100) {
+    e.run(100);
+    if (e.unbalancedForceRatio() <= o.unbalancedTolerance) return;
+  }
+}
+
+}  // namespace
+
+ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated, const ConsolidationOptions& o) {
+  ConsolidationResult r;
+  const std::uint64_t start = engine.stepCount();
+  ContactParams law = calibrated;
+  law.frictionDeg = o.initialFrictionDeg;
+  law.rolling = calibrated.rolling && o.rollingDuringCompression;
+  law.twisting = calibrated.twisting && o.rollingDuringCompression;
+  engine.setContactParams(law);
+
+  // 1. Compression at the initial friction.
+  CompressionResult c = compressIsotropically(engine, servo(o));
+  r.voidRatioInitial = engine.voidRatio();
+  if (r.voidRatioInitial < o.targetVoidRatio)
+    outOfReach(o, r.voidRatioInitial,
+               "already at σ0 with the initial friction of " + std::to_string(static_cast<int>(o.initialFrictionDeg)) +
+                   "°: the target is looser than this sample gets (raise the initial friction)");
+
+  // 2. Friction reduction at σ0 until e ≤ e0.
+  CompressionOptions toTarget = servo(o);
+  toTarget.stopAtVoidRatio = o.targetVoidRatio;
+  double mu = o.initialFrictionDeg;
+  while (engine.voidRatio() > o.targetVoidRatio) {
+    if (mu == 0) outOfReach(o, engine.voidRatio(), "at zero friction: the target is denser than this sample gets");
+    mu = std::atan(o.frictionFactor * std::tan(mu * M_PI / 180)) * 180 / M_PI;
+    if (mu < o.minFrictionDeg) mu = 0;
+    law.frictionDeg = mu;
+    engine.setContactParams(law);
+    ++r.frictionSteps;
+    c = compressIsotropically(engine, toTarget);
+    if (!c.reachedVoidRatio && !c.converged)
+      throw Error(ErrorKind::Numerical, "consolidation servo did not reach equilibrium within " +
+                                            std::to_string(o.maxStepsPerStage) + " steps at friction " +
+                                            std::to_string(mu) + "°");
+  }
+  r.frictionAtTargetDeg = mu;
+
+  // 3. Calibrated parameters at constant volume, re-servo when p drifted.
+  engine.setContactParams(calibrated);
+  settle(engine, o);
+  if (std::abs(engine.meanStress() - o.sigma0) > o.pressureTolerance * o.sigma0) {
+    compressIsotropically(engine, servo(o));
+    settle(engine, o);
+    r.reServoed = true;
+  }
+  r.voidRatio = engine.voidRatio();
+  r.pressure = engine.meanStress();
+  r.unbalanced = engine.unbalancedForceRatio();
+  r.steps = engine.stepCount() - start;
+  return r;
+}
+
+}  // namespace sgf

@@ -1,0 +1,46 @@
+#pragma once
+// Driver: consolidation of a gas-like cloud to σ0 and a target void ratio e0 (METHOD.md §4).
+//   1. isotropic compression to σ0 with the final stiffness and a high initial friction;
+//   2. holding σ0, friction lowered step by step (tan μ × frictionFactor) until e ≤ e0; the servo stops
+//      the moment e crosses e0, so e0 is met to one step's strain instead of one friction step's jump;
+//   3. the calibrated contact parameters swapped in without moving a particle, the volume held fixed
+//      while the stress re-stabilises; if p then drifts from σ0 by more than the tolerance, an isotropic
+//      re-servo to σ0 (which moves e by a few 1e-5 with these stiff contacts); both e and p are reported.
+#include <cstdint>
+#include <string>
+
+#include "CundallStrack.h"
+#include "Engine.h"
+
+namespace sgf {
+
+struct ConsolidationOptions {
+  double sigma0 = 1e5;                 // [Pa]
+  double targetVoidRatio = 0.608;      // e0
+  double initialFrictionDeg = 30;      // μ of step 1 [°]
+  double frictionFactor = 0.7;         // tan μ multiplied by this at each reduction
+  double minFrictionDeg = 0.5;         // below this the next step is μ = 0
+  bool rollingDuringCompression = false;  // the calibrated rolling resistance during steps 1–2 (else off)
+  double pressureTolerance = 0.01;     // |σ_kk − σ0|/σ0 for equilibrium
+  double unbalancedTolerance = 1e-3;   // unbalanced-force ratio for equilibrium
+  double maxStrainPerStep = 1e-4;      // servo cap per step
+  std::uint64_t maxStepsPerStage = 2'000'000;
+};
+
+struct ConsolidationResult {
+  double voidRatio = 0;             // e the test starts from
+  double pressure = 0;              // p the test starts from [Pa]
+  double frictionAtTargetDeg = 0;   // μ at which e ≤ e0 was reached
+  double voidRatioInitial = 0;      // e after step 1, at the initial friction
+  double unbalanced = 0;
+  int frictionSteps = 0;
+  bool reServoed = false;
+  std::uint64_t steps = 0;
+};
+
+/// Runs the procedure on `engine` (a cloud, any contact law set) and leaves it with `calibrated`.
+/// Throws ErrorKind::Physical naming e0 and the e reached when e0 is out of reach: denser than the
+/// sample gets at zero friction, or looser than it is after step 1.
+ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated, const ConsolidationOptions& options);
+
+}  // namespace sgf

@@ -1,0 +1,67 @@
+// Consolidation to σ0 and e0 (METHOD.md §4) on small clouds; the Ottawa F65 cases are in test_sample_*.
+#include <gtest/gtest.h>
+
+#include "Consolidation.h"
+#include "Error.h"
+#include "Scenes.h"
+
+namespace sgf {
+namespace {
+
+ConsolidationResult consolidated(double sigma0, double e0, Engine* out = nullptr) {
+  ContactParams calibrated = test::law(true, 15);
+  calibrated.sigma0 = sigma0;
+  Engine e = test::cloud(600, 0.3, Mat3::Identity(), calibrated, test::settings(), 11);
+  ConsolidationOptions o;
+  o.sigma0 = sigma0;
+  o.targetVoidRatio = e0;
+  const ConsolidationResult r = consolidate(e, calibrated, o);
+  if (out) *out = std::move(e);
+  return r;
+}
+
+TEST(Consolidation, ReachesSigma0AndE0AndEndsWithTheCalibratedLaw) {
+  for (const double sigma0 : {1e5, 2e5}) {
+    Engine e(PeriodicCell(), EngineSettings{}, ContactParams{});
+    const ConsolidationResult r = consolidated(sigma0, 0.62, &e);
+    EXPECT_NEAR(r.pressure, sigma0, 0.01 * sigma0);
+    EXPECT_NEAR(r.voidRatio, 0.62, 0.002);
+    EXPECT_NEAR(e.voidRatio(), r.voidRatio, 1e-12);
+    EXPECT_LE(r.unbalanced, 1e-3);
+    EXPECT_GT(r.voidRatioInitial, 0.62);
+    EXPECT_LT(r.frictionAtTargetDeg, 30.0);
+    EXPECT_GE(r.frictionSteps, 1);
+    EXPECT_EQ(e.contactParams().frictionDeg, 15.0);
+    EXPECT_TRUE(e.contactParams().rolling);
+    const Mat3 s = e.stress();
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(s(a, a), sigma0, 0.03 * sigma0);
+  }
+}
+
+TEST(Consolidation, TooDenseATargetFailsNamingE0AndTheEReached) {
+  try {
+    consolidated(1e5, 0.40);
+    FAIL() << "expected failure";
+  } catch (const Error& err) {
+    EXPECT_EQ(err.kind(), ErrorKind::Physical);
+    const std::string what = err.what();
+    EXPECT_NE(what.find("e0 = 0.4 "), std::string::npos) << what;
+    EXPECT_NE(what.find("zero friction"), std::string::npos) << what;
+    EXPECT_NE(what.find("e = 0."), std::string::npos) << what;
+  }
+}
+
+TEST(Consolidation, TooLooseATargetFailsNamingE0AndTheEReached) {
+  try {
+    consolidated(1e5, 1.2);
+    FAIL() << "expected failure";
+  } catch (const Error& err) {
+    EXPECT_EQ(err.kind(), ErrorKind::Physical);
+    const std::string what = err.what();
+    EXPECT_NE(what.find("e0 = 1.2 "), std::string::npos) << what;
+    EXPECT_NE(what.find("looser"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace sgf
