@@ -2,6 +2,7 @@
 add_library(sgf_core STATIC
   Consolidation.cc
   ContactList.cc
+  CyclicTriaxialTest.cc
   Engine.cc
   IsotropicCompression.cc
   PeriodicCell.cc
@@ -10,3 +11,6 @@ add_library(sgf_core STATIC
 )
 target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sgf_core PUBLIC sgf_options Eigen3::Eigen GSL::gsl)
+
+# Sample generation (issue 4).
+target_sources(sgf_core PRIVATE ParticleSizeDistribution.cc SampleGenerator.cc)

@@ -3,3 +3,4 @@ sgf_unit_test(test_core_periodic SOURCES test_periodic_cell.cc LIBS sgf_core LAB
 sgf_unit_test(test_core_stress SOURCES test_stress.cc LIBS sgf_core LABELS unit)
 sgf_unit_test(test_core_engine SOURCES test_engine.cc LIBS sgf_core LABELS unit)
 sgf_unit_test(test_core_consolidation SOURCES test_consolidation.cc LIBS sgf_core LABELS unit)
+sgf_unit_test(test_core_cyclic SOURCES test_cyclic_test.cc LIBS sgf_core LABELS unit)

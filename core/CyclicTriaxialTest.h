@@ -1,0 +1,93 @@
+#pragma once
+// Driver: strain-controlled undrained (constant-volume) cyclic triaxial test (METHOD.md §5).
+//   ε_zz(t) = CSA·sin(2πf·t), compression positive (axial shortening first), ε_xx = ε_yy = −ε_zz/2.
+// ε is the logarithmic strain: H_zz = H_zz(0)·exp(−ε_zz). Each step applies L_zz·Δt = −(ε(t+Δt) − ε(t)),
+// so the strain telescopes to the sine exactly and tr L = 0 keeps the volume to round-off.
+// Cycle N is [(N−1)/f, N/f). Liquefaction, both recorded:
+//   (a) δ_N = q_max,N / q_max,1 ≤ δ_f         (N_U: fractional, linear between the cycles around the crossing)
+//   (b) p ≤ ratio·p0                           (N_U_p: the time of the first step below, in cycles)
+// The test runs until both are met, or `cyclesAfterFirst` cycles after the first, or the cycle cap; a
+// criterion never met is censored at the cycles run.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "Engine.h"
+
+namespace sgf {
+
+struct CyclicTestOptions {
+  double csa = 0.002;            // single-amplitude axial strain (0.002 = 0.2 %)
+  double frequency = 0.0083;     // f [Hz]
+  double sigma0 = 1e5;           // confining pressure of the consolidation [Pa]: CSR = q_max,1/σ0
+  double deltaFailure = 0.05;    // δ_f of criterion (a)
+  double pressureRatio = 0.05;   // criterion (b): p ≤ ratio·p0
+  int cyclesAfterFirst = 3;      // cycles run after the first criterion is met
+  int cycleCap = 200;
+  double grainDiameter = 0;      // d of the inertial number [m]; 0: the mean diameter
+  double inertialLimit = 1e-3;   // quasi-static bound on I = ε̇·d·sqrt(ρ/p)
+  bool refuseAboveInertialLimit = false;  // else a warning in the result
+  std::uint64_t historyEvery = 0;         // steps between history samples; 0 keeps no history
+};
+
+struct CycleRecord {
+  double qMax = 0, qMin = 0;         // [Pa] compression and extension peaks of the cycle
+  double pAtQMax = 0, pAtQMin = 0;   // [Pa]
+  double pEnd = 0;                   // p at the end of the cycle [Pa]
+};
+
+struct HistorySample {
+  double time, strainZZ, q, p, coordination;
+};
+
+struct Criterion {
+  bool met = false;
+  double cycles = 0;  // N_U when met; the cycles run when censored
+};
+
+/// Folds step samples into cycles and detects both criteria; the DEM-free half of the test, so it can be
+/// checked on synthetic series.
+class CycleTracker {
+public:
+  CycleTracker(double frequency, double p0, double deltaFailure, double pressureRatio);
+  /// One sample at the end of a step at time t [s] (t > 0, increasing).
+  void add(double time, double q, double p);
+  /// Closes the cycle in progress (at the end of the test) if it holds samples.
+  void finish();
+  const std::vector<CycleRecord>& cycles() const { return cycles_; }  // completed cycles
+  double delta(std::size_t cycle) const { return cycles_[cycle].qMax / cycles_[0].qMax; }
+  const Criterion& byDegradation() const { return degradation_; }
+  const Criterion& byPressure() const { return pressure_; }
+
+private:
+  void close();
+  double frequency_, p0_, deltaFailure_, pressureRatio_;
+  std::vector<CycleRecord> cycles_;
+  CycleRecord current_;
+  bool open_ = false;
+  long index_ = 0;  // 0-based index of the cycle in progress
+  Criterion degradation_, pressure_;
+};
+
+struct CyclicTestResult {
+  std::vector<CycleRecord> cycles;
+  std::vector<double> delta;          // δ_N per cycle
+  Criterion byDegradation;            // (a): N_U
+  Criterion byPressure;               // (b): N_U_p
+  double csr = 0;                     // q_max,1 / σ0
+  double p0 = 0;                      // p at the start [Pa]
+  double voidRatio = 0;               // constant through the test
+  double inertialNumber = 0;          // I at p0 and the peak strain rate
+  double inertialNumberMax = 0;       // the largest I before criterion (b), as p falls
+  double volumeDrift = 0;             // |V/V0 − 1| at the end
+  std::uint64_t steps = 0;
+  double wallSeconds = 0;
+  std::string stopReason;             // "both criteria", "after first criterion", "cycle cap"
+  std::vector<std::string> warnings;
+  std::vector<HistorySample> history;
+};
+
+/// Runs the test on a consolidated engine (left at the end state: copy the engine to test several CSAs).
+CyclicTestResult runCyclicTest(Engine& engine, const CyclicTestOptions& options);
+
+}  // namespace sgf
