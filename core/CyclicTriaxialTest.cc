@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "BinaryStream.h"
 #include "Error.h"
 
 namespace sgf {
@@ -52,70 +53,151 @@ void CycleTracker::finish() {
   if (open_) close();
 }
 
-CyclicTestResult runCyclicTest(Engine& engine, const CyclicTestOptions& o) {
+void CycleTracker::save(std::ostream& out) const {
+  using namespace binary;
+  put(out, frequency_); put(out, p0_); put(out, deltaFailure_); put(out, pressureRatio_);
+  putVector(out, cycles_);
+  put(out, current_); put(out, open_); put(out, index_); put(out, degradation_); put(out, pressure_);
+}
+
+void CycleTracker::load(std::istream& in) {
+  using namespace binary;
+  get(in, frequency_); get(in, p0_); get(in, deltaFailure_); get(in, pressureRatio_);
+  getVector(in, cycles_);
+  get(in, current_); get(in, open_); get(in, index_); get(in, degradation_); get(in, pressure_);
+}
+
+CyclicTriaxialTest::CyclicTriaxialTest(Engine& engine, const CyclicTestOptions& o)
+    : engine_(engine), o_(o), tracker_(o.frequency, 0, o.deltaFailure, o.pressureRatio) {
   if (!(o.csa > 0) || !(o.frequency > 0)) badInput("cyclic test: CSA and frequency must be positive");
-  const auto wall0 = std::chrono::steady_clock::now();
-  engine.prepare();
-  CyclicTestResult r;
-  r.p0 = engine.meanStress();
-  r.voidRatio = engine.voidRatio();
-  const double v0 = engine.cell().volume();
-  const double d = o.grainDiameter > 0 ? o.grainDiameter : 2 * engine.meanRadius();
-  const double omega = 2 * M_PI * o.frequency;
-  const double t0 = engine.time();
-  const std::uint64_t steps0 = engine.stepCount();
-  CycleTracker tracker(o.frequency, r.p0, o.deltaFailure, o.pressureRatio);
-  double tLocal = 0;
-  const double strainRateMax = o.csa * omega;
-  int stopAt = o.cycleCap;
-  bool warned = false;
+  engine_.prepare();
+  r_.p0 = engine_.meanStress();
+  r_.voidRatio = engine_.voidRatio();
+  tracker_ = CycleTracker(o.frequency, r_.p0, o.deltaFailure, o.pressureRatio);
+  v0_ = engine_.cell().volume();
+  t0_ = engine_.time();
+  steps0_ = engine_.stepCount();
+  diameter_ = o.grainDiameter > 0 ? o.grainDiameter : 2 * engine_.meanRadius();
+  stopAt_ = o.cycleCap;
+}
 
-  for (;;) {
-    const double dt = engine.timeStep();
-    const double rate = o.csa * (std::sin(omega * (tLocal + dt)) - std::sin(omega * tLocal)) / dt;
-    Mat3 l = Mat3::Zero();
-    l(2, 2) = -rate;
-    l(0, 0) = l(1, 1) = 0.5 * rate;
-    engine.setVelocityGradient(l);
-    engine.step();
-    tLocal = engine.time() - t0;
-    const double p = engine.meanStress(), q = engine.deviatorStress();
-    if (p > 0 && !tracker.byPressure().met) {
-      const double inertial = engine.inertialNumber(strainRateMax, d, p);
-      if (inertial > r.inertialNumberMax) r.inertialNumberMax = inertial;
-    }
-    if (o.historyEvery && (engine.stepCount() - steps0) % o.historyEvery == 0)
-      r.history.push_back({tLocal, o.csa * std::sin(omega * tLocal), q, p, engine.coordinationNumber()});
-    const std::size_t completed = tracker.cycles().size();
-    tracker.add(tLocal, q, p);
-    if (tracker.cycles().size() == completed) continue;
-    // A cycle has just closed: inertial guard on p0 (known after the first steps), stopping rule.
-    if (!warned && engine.inertialNumber(strainRateMax, d, r.p0) > o.inertialLimit) {
-      std::ostringstream os;
-      os << "inertial number " << engine.inertialNumber(strainRateMax, d, r.p0) << " exceeds the quasi-static limit "
-         << o.inertialLimit << ": lower the frequency or the density scaling";
-      if (o.refuseAboveInertialLimit) badInput(os.str());
-      r.warnings.push_back(os.str());
-      warned = true;
-    }
-    const int n = static_cast<int>(tracker.cycles().size());
-    const bool a = tracker.byDegradation().met, b = tracker.byPressure().met;
-    if ((a || b) && stopAt == o.cycleCap) stopAt = std::min(o.cycleCap, n + o.cyclesAfterFirst);
-    if (a && b) { r.stopReason = "both criteria"; break; }
-    if (n >= stopAt) { r.stopReason = n >= o.cycleCap ? "cycle cap" : "after first criterion"; break; }
+namespace {
+constexpr std::uint64_t kTestMagic = 0x31304c4359434753ull;  // "SGCYCL01"
+
+void putString(std::ostream& out, const std::string& s) {
+  binary::putVector(out, std::vector<char>(s.begin(), s.end()));
+}
+std::string getString(std::istream& in) {
+  std::vector<char> v;
+  binary::getVector(in, v);
+  return {v.begin(), v.end()};
+}
+}  // namespace
+
+void CyclicTriaxialTest::save(std::ostream& out) const {
+  using namespace binary;
+  put(out, kTestMagic);
+  put(out, o_);
+  tracker_.save(out);
+  put(out, r_.p0); put(out, r_.voidRatio); put(out, r_.inertialNumberMax);
+  putVector(out, r_.history);
+  put(out, static_cast<std::uint64_t>(r_.warnings.size()));
+  for (const auto& w : r_.warnings) putString(out, w);
+  put(out, v0_); put(out, t0_); put(out, diameter_); put(out, wallSeconds_); put(out, steps0_);
+  put(out, stopAt_); put(out, warned_); put(out, finished_);
+  putString(out, r_.stopReason);
+  if (!out) throw Error(ErrorKind::Runtime, "writing the cyclic test state failed");
+}
+
+CyclicTriaxialTest::CyclicTriaxialTest(Engine& engine, std::istream& in)
+    : engine_(engine), tracker_(1, 0, 0, 0) {
+  using namespace binary;
+  std::uint64_t magic = 0;
+  get(in, magic);
+  if (magic != kTestMagic) throw Error(ErrorKind::Runtime, "not an sgf-mc cyclic test state (bad magic)");
+  get(in, o_);
+  tracker_.load(in);
+  get(in, r_.p0); get(in, r_.voidRatio); get(in, r_.inertialNumberMax);
+  getVector(in, r_.history);
+  std::uint64_t warnings = 0;
+  get(in, warnings);
+  if (warnings > 1000) throw Error(ErrorKind::Runtime, "cyclic test state corrupt");
+  for (std::uint64_t k = 0; k < warnings; ++k) r_.warnings.push_back(getString(in));
+  get(in, v0_); get(in, t0_); get(in, diameter_); get(in, wallSeconds_); get(in, steps0_);
+  get(in, stopAt_); get(in, warned_); get(in, finished_);
+  r_.stopReason = getString(in);
+}
+
+void CyclicTriaxialTest::stepOnce() {
+  const double omega = 2 * M_PI * o_.frequency;
+  const double strainRateMax = o_.csa * omega;
+  const double dt = engine_.timeStep();
+  const double t = engine_.time() - t0_;
+  const double rate = o_.csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;
+  Mat3 l = Mat3::Zero();
+  l(2, 2) = -rate;
+  l(0, 0) = l(1, 1) = 0.5 * rate;
+  engine_.setVelocityGradient(l);
+  engine_.step();
+  const double now = engine_.time() - t0_;
+  const double p = engine_.meanStress(), q = engine_.deviatorStress();
+  if (p > 0 && !tracker_.byPressure().met)
+    r_.inertialNumberMax = std::max(r_.inertialNumberMax, engine_.inertialNumber(strainRateMax, diameter_, p));
+  if (o_.historyEvery && (engine_.stepCount() - steps0_) % o_.historyEvery == 0)
+    r_.history.push_back({now, o_.csa * std::sin(omega * now), q, p, engine_.coordinationNumber()});
+  const std::size_t completed = tracker_.cycles().size();
+  tracker_.add(now, q, p);
+  if (tracker_.cycles().size() == completed) return;
+
+  // A cycle has just closed: the inertial guard, then the stopping rule.
+  const double inertial = engine_.inertialNumber(strainRateMax, diameter_, r_.p0);
+  if (!warned_ && inertial > o_.inertialLimit) {
+    std::ostringstream os;
+    os << "inertial number " << inertial << " exceeds the quasi-static limit " << o_.inertialLimit
+       << ": lower the frequency or the density scaling";
+    if (o_.refuseAboveInertialLimit) badInput(os.str());
+    r_.warnings.push_back(os.str());
+    warned_ = true;
   }
-  engine.setVelocityGradient(Mat3::Zero());
+  const int n = static_cast<int>(tracker_.cycles().size());
+  const bool a = tracker_.byDegradation().met, b = tracker_.byPressure().met;
+  if ((a || b) && stopAt_ == o_.cycleCap) stopAt_ = std::min(o_.cycleCap, n + o_.cyclesAfterFirst);
+  if (a && b) {
+    r_.stopReason = "both criteria";
+    finished_ = true;
+  } else if (n >= stopAt_) {
+    r_.stopReason = n >= o_.cycleCap ? "cycle cap" : "after first criterion";
+    finished_ = true;
+  }
+}
 
-  r.cycles = tracker.cycles();
-  for (std::size_t k = 0; k < r.cycles.size(); ++k) r.delta.push_back(tracker.delta(k));
-  r.byDegradation = tracker.byDegradation();
-  r.byPressure = tracker.byPressure();
-  r.inertialNumber = engine.inertialNumber(strainRateMax, d, r.p0);
-  r.csr = r.cycles.empty() ? 0.0 : r.cycles[0].qMax / o.sigma0;
-  r.volumeDrift = std::abs(engine.cell().volume() / v0 - 1);
-  r.steps = engine.stepCount() - steps0;
-  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+bool CyclicTriaxialTest::advance(std::uint64_t maxSteps) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (std::uint64_t k = 0; k < maxSteps && !finished_; ++k) stepOnce();
+  if (finished_) engine_.setVelocityGradient(Mat3::Zero());
+  wallSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return finished_;
+}
+
+CyclicTestResult CyclicTriaxialTest::result() const {
+  CyclicTestResult r = r_;
+  r.cycles = tracker_.cycles();
+  for (std::size_t k = 0; k < r.cycles.size(); ++k) r.delta.push_back(tracker_.delta(k));
+  r.byDegradation = tracker_.byDegradation();
+  r.byPressure = tracker_.byPressure();
+  r.inertialNumber = engine_.inertialNumber(o_.csa * 2 * M_PI * o_.frequency, diameter_, r_.p0);
+  r.csr = r.cycles.empty() ? 0.0 : r.cycles[0].qMax / o_.sigma0;
+  r.volumeDrift = std::abs(engine_.cell().volume() / v0_ - 1);
+  r.steps = engine_.stepCount() - steps0_;
+  r.wallSeconds = wallSeconds_;
   return r;
+}
+
+CyclicTestResult runCyclicTest(Engine& engine, const CyclicTestOptions& o) {
+  CyclicTriaxialTest test(engine, o);
+  while (!test.advance(1u << 20)) {
+  }
+  return test.result();
 }
 
 }  // namespace sgf

@@ -58,6 +58,8 @@ public:
   double delta(std::size_t cycle) const { return cycles_[cycle].qMax / cycles_[0].qMax; }
   const Criterion& byDegradation() const { return degradation_; }
   const Criterion& byPressure() const { return pressure_; }
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
 
 private:
   void close();
@@ -87,7 +89,34 @@ struct CyclicTestResult {
   std::vector<HistorySample> history;
 };
 
-/// Runs the test on a consolidated engine (left at the end state: copy the engine to test several CSAs).
+/// The test as a resumable procedure: advance() in slices, save() the driver's state beside the engine's
+/// (Engine::save), and a test reloaded from both continues bit-identically.
+class CyclicTriaxialTest {
+public:
+  /// Starts a test on a consolidated engine, which it then drives (and leaves at the end state).
+  CyclicTriaxialTest(Engine& engine, const CyclicTestOptions& options);
+  /// Reloads a test saved with save(), driving `engine` (itself reloaded with Engine::load).
+  CyclicTriaxialTest(Engine& engine, std::istream& state);
+
+  /// Runs at most `maxSteps` steps; true once the stopping rule has ended the test.
+  bool advance(std::uint64_t maxSteps);
+  bool finished() const { return finished_; }
+  CyclicTestResult result() const;
+  void save(std::ostream& out) const;
+
+private:
+  void stepOnce();
+  Engine& engine_;
+  CyclicTestOptions o_;
+  CycleTracker tracker_;
+  CyclicTestResult r_;     // the parts known before the end: p0, e, warnings, history, I_max
+  double v0_ = 0, t0_ = 0, diameter_ = 0, wallSeconds_ = 0;
+  std::uint64_t steps0_ = 0;
+  int stopAt_ = 0;
+  bool warned_ = false, finished_ = false;
+};
+
+/// Runs a whole test on a consolidated engine (left at the end state: copy the engine to test several CSAs).
 CyclicTestResult runCyclicTest(Engine& engine, const CyclicTestOptions& options);
 
 }  // namespace sgf

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <sstream>
 
 #include "Consolidation.h"
 #include "CyclicTriaxialTest.h"
@@ -132,6 +133,39 @@ TEST(CyclicTest, SameSampleSameResultBitForBit) {
   ASSERT_EQ(a.cycles.size(), b.cycles.size());
   EXPECT_EQ(std::memcmp(a.cycles.data(), b.cycles.data(), a.cycles.size() * sizeof(CycleRecord)), 0);
   EXPECT_EQ(a.byDegradation.cycles, b.byDegradation.cycles);
+}
+
+}  // namespace
+}  // namespace sgf
+
+namespace sgf {
+namespace {
+
+TEST(CyclicTest, SavedMidTestAndResumedIsBitIdentical) {
+  CyclicTestOptions o;
+  o.csa = 0.004;
+  o.frequency = kF;
+  o.cycleCap = 5;
+  Engine whole = sample(0.62);
+  const CyclicTestResult reference = runCyclicTest(whole, o);
+
+  Engine first = sample(0.62);
+  CyclicTriaxialTest test(first, o);
+  ASSERT_FALSE(test.advance(3 * reference.steps / 5));  // stop inside a cycle
+  std::stringstream engineState, testState;
+  first.save(engineState);
+  test.save(testState);
+  Engine resumedEngine = Engine::load(engineState);
+  CyclicTriaxialTest resumed(resumedEngine, testState);
+  while (!resumed.advance(1000)) {
+  }
+  const CyclicTestResult r = resumed.result();
+  ASSERT_EQ(r.cycles.size(), reference.cycles.size());
+  EXPECT_EQ(std::memcmp(r.cycles.data(), reference.cycles.data(), r.cycles.size() * sizeof(CycleRecord)), 0);
+  EXPECT_EQ(r.byDegradation.cycles, reference.byDegradation.cycles);
+  EXPECT_EQ(r.byPressure.cycles, reference.byPressure.cycles);
+  EXPECT_EQ(r.steps, reference.steps);
+  EXPECT_EQ(r.stopReason, reference.stopReason);
 }
 
 }  // namespace
