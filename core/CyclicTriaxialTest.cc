@@ -13,19 +13,23 @@ namespace sgf {
 CycleTracker::CycleTracker(double frequency, double p0, double deltaFailure, double pressureRatio)
     : frequency_(frequency), p0_(p0), deltaFailure_(deltaFailure), pressureRatio_(pressureRatio) {}
 
-void CycleTracker::add(double time, double q, double p) {
+void CycleTracker::add(double time, double q, double p, double strain) {
   // A sample at the end of a step belongs to the cycle its time falls in; one exactly on a boundary
   // t = N/f closes cycle N (the step that ends there is the cycle's last).
   const long index = std::max(0L, static_cast<long>(std::ceil(time * frequency_)) - 1);
   while (open_ && index > index_) close();
   if (!open_) {
-    current_ = CycleRecord{q, q, p, p, p};
+    current_ = CycleRecord{q, q, p, p, p, strain, strain};
     open_ = true;
     index_ = index;
   }
   if (q > current_.qMax) { current_.qMax = q; current_.pAtQMax = p; }
   if (q < current_.qMin) { current_.qMin = q; current_.pAtQMin = p; }
   current_.pEnd = p;
+  current_.strainMax = std::max(current_.strainMax, strain);
+  current_.strainMin = std::min(current_.strainMin, strain);
+  if (!strain_.met && current_.strainMax - current_.strainMin >= doubleAmplitude_) strain_.met = true;
+  strain_.cycles = time * frequency_;
   if (!pressure_.met && p <= pressureRatio_ * p0_) {
     pressure_.met = true;
     pressure_.cycles = time * frequency_;
@@ -58,6 +62,7 @@ void CycleTracker::save(std::ostream& out) const {
   put(out, frequency_); put(out, p0_); put(out, deltaFailure_); put(out, pressureRatio_);
   putVector(out, cycles_);
   put(out, current_); put(out, open_); put(out, index_); put(out, degradation_); put(out, pressure_);
+  put(out, strain_); put(out, doubleAmplitude_);
 }
 
 void CycleTracker::load(std::istream& in) {
@@ -65,15 +70,25 @@ void CycleTracker::load(std::istream& in) {
   get(in, frequency_); get(in, p0_); get(in, deltaFailure_); get(in, pressureRatio_);
   getVector(in, cycles_);
   get(in, current_); get(in, open_); get(in, index_); get(in, degradation_); get(in, pressure_);
+  get(in, strain_); get(in, doubleAmplitude_);
 }
 
 CyclicTriaxialTest::CyclicTriaxialTest(Engine& engine, const CyclicTestOptions& o)
     : engine_(engine), o_(o), tracker_(o.frequency, 0, o.deltaFailure, o.pressureRatio) {
-  if (!(o.csa > 0) || !(o.frequency > 0)) badInput("cyclic test: CSA and frequency must be positive");
+  if (!(o.frequency > 0)) badInput("cyclic test: the frequency must be positive");
+  if (o.control == CyclicControl::Strain && !(o.csa > 0)) badInput("cyclic test: CSA must be positive");
+  if (o.control == CyclicControl::Stress && !(o.csr > 0)) badInput("cyclic test: CSR must be positive");
   engine_.prepare();
   r_.p0 = engine_.meanStress();
   r_.voidRatio = engine_.voidRatio();
   tracker_ = CycleTracker(o.frequency, r_.p0, o.deltaFailure, o.pressureRatio);
+  if (o.control == CyclicControl::Stress) {
+    tracker_.trackStrain(o.doubleAmplitudeStrain);
+    if (o_.maxStrainRate <= 0) o_.maxStrainRate = 2 * M_PI * o.frequency * o.doubleAmplitudeStrain;
+    // dq/dε_zz of an isotropic fabric along this path, normal springs only: 0.6·K (a lower bound, so the
+    // servo's effective gain is at most `servoGain`).
+    stiffness_ = 0.6 * engine_.isotropicStiffness();
+  }
   v0_ = engine_.cell().volume();
   t0_ = engine_.time();
   steps0_ = engine_.stepCount();
@@ -104,7 +119,7 @@ void CyclicTriaxialTest::save(std::ostream& out) const {
   put(out, static_cast<std::uint64_t>(r_.warnings.size()));
   for (const auto& w : r_.warnings) putString(out, w);
   put(out, v0_); put(out, t0_); put(out, diameter_); put(out, wallSeconds_); put(out, steps0_);
-  put(out, stopAt_); put(out, warned_); put(out, finished_);
+  put(out, stopAt_); put(out, warned_); put(out, finished_); put(out, strain_); put(out, stiffness_); put(out, appliedRateMax_);
   putString(out, r_.stopReason);
   if (!out) throw Error(ErrorKind::Runtime, "writing the cyclic test state failed");
 }
@@ -124,16 +139,25 @@ CyclicTriaxialTest::CyclicTriaxialTest(Engine& engine, std::istream& in)
   if (warnings > 1000) throw Error(ErrorKind::Runtime, "cyclic test state corrupt");
   for (std::uint64_t k = 0; k < warnings; ++k) r_.warnings.push_back(getString(in));
   get(in, v0_); get(in, t0_); get(in, diameter_); get(in, wallSeconds_); get(in, steps0_);
-  get(in, stopAt_); get(in, warned_); get(in, finished_);
+  get(in, stopAt_); get(in, warned_); get(in, finished_); get(in, strain_); get(in, stiffness_); get(in, appliedRateMax_);
   r_.stopReason = getString(in);
 }
 
 void CyclicTriaxialTest::stepOnce() {
   const double omega = 2 * M_PI * o_.frequency;
-  const double strainRateMax = o_.csa * omega;
+  const bool stress = o_.control == CyclicControl::Stress;
+  const double strainRateMax = stress ? o_.maxStrainRate : o_.csa * omega;
   const double dt = engine_.timeStep();
   const double t = engine_.time() - t0_;
-  const double rate = o_.csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;
+  double rate;  // ε̇_zz, compression positive
+  if (stress) {
+    const double target = o_.csr * o_.sigma0 * std::sin(omega * (t + dt));
+    const double error = target - engine_.deviatorStress();
+    rate = std::clamp(o_.servoGain * error / std::max(stiffness_, 1.0) / dt, -o_.maxStrainRate, o_.maxStrainRate);
+  } else {
+    rate = o_.csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;
+  }
+  strain_ = stress ? strain_ + rate * dt : o_.csa * std::sin(omega * (t + dt));
   Mat3 l = Mat3::Zero();
   l(2, 2) = -rate;
   l(0, 0) = l(1, 1) = 0.5 * rate;
@@ -141,16 +165,26 @@ void CyclicTriaxialTest::stepOnce() {
   engine_.step();
   const double now = engine_.time() - t0_;
   const double p = engine_.meanStress(), q = engine_.deviatorStress();
+  // Strain control: the peak rate of the sine; stress control: the rate the servo applies.
+  const double peakRate = stress ? std::abs(rate) : strainRateMax;
   if (p > 0 && !tracker_.byPressure().met)
-    r_.inertialNumberMax = std::max(r_.inertialNumberMax, engine_.inertialNumber(strainRateMax, diameter_, p));
+    r_.inertialNumberMax = std::max(r_.inertialNumberMax, engine_.inertialNumber(peakRate, diameter_, p));
+  if (stress) appliedRateMax_ = std::max(appliedRateMax_, std::abs(rate));
   if (o_.historyEvery && (engine_.stepCount() - steps0_) % o_.historyEvery == 0)
-    r_.history.push_back({now, o_.csa * std::sin(omega * now), q, p, engine_.coordinationNumber()});
+    r_.history.push_back({now, strain_, q, p, engine_.coordinationNumber()});
   const std::size_t completed = tracker_.cycles().size();
-  tracker_.add(now, q, p);
+  tracker_.add(now, q, p, strain_);
   if (tracker_.cycles().size() == completed) return;
 
-  // A cycle has just closed: the inertial guard, then the stopping rule.
-  const double inertial = engine_.inertialNumber(strainRateMax, diameter_, r_.p0);
+  // A cycle has just closed. The stress servo adopts that cycle's secant stiffness, which falls as the
+  // sample softens (a fixed initial estimate would let q lag its target more and more).
+  if (stress) {
+    const CycleRecord& c = tracker_.cycles().back();
+    const double secant = (c.qMax - c.qMin) / (c.strainMax - c.strainMin);
+    if (std::isfinite(secant) && secant > 0) stiffness_ = secant;
+  }
+  // The inertial guard, then the stopping rule.
+  const double inertial = engine_.inertialNumber(stress ? appliedRateMax_ : strainRateMax, diameter_, r_.p0);
   if (!warned_ && inertial > o_.inertialLimit) {
     std::ostringstream os;
     os << "inertial number " << inertial << " exceeds the quasi-static limit " << o_.inertialLimit
@@ -160,7 +194,8 @@ void CyclicTriaxialTest::stepOnce() {
     warned_ = true;
   }
   const int n = static_cast<int>(tracker_.cycles().size());
-  const bool a = tracker_.byDegradation().met, b = tracker_.byPressure().met;
+  const bool a = stress ? tracker_.byStrain().met : tracker_.byDegradation().met;
+  const bool b = tracker_.byPressure().met;
   if ((a || b) && stopAt_ == o_.cycleCap) stopAt_ = std::min(o_.cycleCap, n + o_.cyclesAfterFirst);
   if (a && b) {
     r_.stopReason = "both criteria";
@@ -185,7 +220,11 @@ CyclicTestResult CyclicTriaxialTest::result() const {
   for (std::size_t k = 0; k < r.cycles.size(); ++k) r.delta.push_back(tracker_.delta(k));
   r.byDegradation = tracker_.byDegradation();
   r.byPressure = tracker_.byPressure();
-  r.inertialNumber = engine_.inertialNumber(o_.csa * 2 * M_PI * o_.frequency, diameter_, r_.p0);
+  r.byStrain = tracker_.byStrain();
+  r.control = o_.control;
+  r.csa = r.cycles.empty() ? 0.0 : 0.5 * (r.cycles[0].strainMax - r.cycles[0].strainMin);
+  const double rate = o_.control == CyclicControl::Stress ? appliedRateMax_ : o_.csa * 2 * M_PI * o_.frequency;
+  r.inertialNumber = engine_.inertialNumber(rate, diameter_, r_.p0);
   r.csr = r.cycles.empty() ? 0.0 : r.cycles[0].qMax / o_.sigma0;
   r.volumeDrift = std::abs(engine_.cell().volume() / v0_ - 1);
   r.steps = engine_.stepCount() - steps0_;

@@ -8,6 +8,13 @@
 //   (b) p ≤ ratio·p0                           (N_U_p: the time of the first step below, in cycles)
 // The test runs until both are met, or `cyclesAfterFirst` cycles after the first, or the cycle cap; a
 // criterion never met is censored at the cycles run.
+//
+// Stress control (the link between the stress and strain approaches) prescribes q(t) = CSR·σ0·sin(2πf·t)
+// at constant volume through a servo on ε̇_zz; there δ stays near 1 until collapse, so its criteria are
+//   (a') the double-amplitude axial strain within a cycle ≥ `doubleAmplitudeStrain` (5 %, ASTM D5311)
+//   (b)  p ≤ ratio·p0, as above,
+// and N_U is (a').
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,8 +23,15 @@
 
 namespace sgf {
 
+enum class CyclicControl { Strain, Stress };
+
 struct CyclicTestOptions {
-  double csa = 0.002;            // single-amplitude axial strain (0.002 = 0.2 %)
+  CyclicControl control = CyclicControl::Strain;
+  double csa = 0.002;            // strain control: single-amplitude axial strain (0.002 = 0.2 %)
+  double csr = 0.2;              // stress control: amplitude of q/σ0
+  double doubleAmplitudeStrain = 0.05;  // stress control: criterion (a')
+  double servoGain = 0.2;        // stress control: fraction of the q error closed per step
+  double maxStrainRate = 0;      // stress control: cap of |ε̇_zz| [1/s]; 0 = 2πf·doubleAmplitudeStrain
   double frequency = 0.0083;     // f [Hz]
   double sigma0 = 1e5;           // confining pressure of the consolidation [Pa]: CSR = q_max,1/σ0
   double deltaFailure = 0.05;    // δ_f of criterion (a)
@@ -34,6 +48,7 @@ struct CycleRecord {
   double qMax = 0, qMin = 0;         // [Pa] compression and extension peaks of the cycle
   double pAtQMax = 0, pAtQMin = 0;   // [Pa]
   double pEnd = 0;                   // p at the end of the cycle [Pa]
+  double strainMax = 0, strainMin = 0;  // ε_zz extremes of the cycle (compression positive)
 };
 
 struct HistorySample {
@@ -50,14 +65,17 @@ struct Criterion {
 class CycleTracker {
 public:
   CycleTracker(double frequency, double p0, double deltaFailure, double pressureRatio);
-  /// One sample at the end of a step at time t [s] (t > 0, increasing).
-  void add(double time, double q, double p);
+  /// One sample at the end of a step at time t [s] (t > 0, increasing), with the axial strain ε_zz.
+  void add(double time, double q, double p, double strain = 0);
   /// Closes the cycle in progress (at the end of the test) if it holds samples.
   void finish();
   const std::vector<CycleRecord>& cycles() const { return cycles_; }  // completed cycles
   double delta(std::size_t cycle) const { return cycles_[cycle].qMax / cycles_[0].qMax; }
   const Criterion& byDegradation() const { return degradation_; }
   const Criterion& byPressure() const { return pressure_; }
+  /// (a'): double-amplitude strain within a cycle ≥ the given bound (set with trackStrain).
+  const Criterion& byStrain() const { return strain_; }
+  void trackStrain(double doubleAmplitude) { doubleAmplitude_ = doubleAmplitude; }
   void save(std::ostream& out) const;
   void load(std::istream& in);
 
@@ -68,7 +86,8 @@ private:
   CycleRecord current_;
   bool open_ = false;
   long index_ = 0;  // 0-based index of the cycle in progress
-  Criterion degradation_, pressure_;
+  Criterion degradation_, pressure_, strain_;
+  double doubleAmplitude_ = INFINITY;
 };
 
 struct CyclicTestResult {
@@ -76,7 +95,10 @@ struct CyclicTestResult {
   std::vector<double> delta;          // δ_N per cycle
   Criterion byDegradation;            // (a): N_U
   Criterion byPressure;               // (b): N_U_p
+  Criterion byStrain;                 // (a'), stress control: N_U there
+  CyclicControl control = CyclicControl::Strain;
   double csr = 0;                     // q_max,1 / σ0
+  double csa = 0;                     // half the first cycle's double-amplitude strain (= CSA under strain control)
   double p0 = 0;                      // p at the start [Pa]
   double voidRatio = 0;               // constant through the test
   double inertialNumber = 0;          // I at p0 and the peak strain rate
@@ -114,6 +136,9 @@ private:
   std::uint64_t steps0_ = 0;
   int stopAt_ = 0;
   bool warned_ = false, finished_ = false;
+  double strain_ = 0;       // ε_zz applied so far (stress control integrates it)
+  double stiffness_ = 0;    // dq/dε_zz estimate of the stress servo [Pa]
+  double appliedRateMax_ = 0;  // largest |ε̇_zz| the stress servo applied [1/s]
 };
 
 /// Runs a whole test on a consolidated engine (left at the end state: copy the engine to test several CSAs).

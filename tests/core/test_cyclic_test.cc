@@ -170,3 +170,35 @@ TEST(CyclicTest, SavedMidTestAndResumedIsBitIdentical) {
 
 }  // namespace
 }  // namespace sgf
+
+namespace sgf {
+namespace {
+
+CyclicTestResult stressControlled(double csr, int cycles) {
+  Engine e = sample(0.62);
+  CyclicTestOptions o;
+  o.control = CyclicControl::Stress;
+  o.csr = csr;
+  o.frequency = kF;
+  o.cycleCap = cycles;
+  return runCyclicTest(e, o);
+}
+
+TEST(CyclicTest, StressControlFollowsTheTargetAndHigherCsrBuildsPorePressureFaster) {
+  const CyclicTestResult low = stressControlled(0.3, 5), high = stressControlled(0.6, 5);
+  ASSERT_EQ(low.cycles.size(), 5u);
+  ASSERT_FALSE(high.cycles.empty());
+  for (const auto* r : {&low, &high}) {
+    const double target = (r == &low ? 0.3 : 0.6) * 1e5;
+    EXPECT_NEAR(r->cycles[0].qMax, target, 0.02 * target);
+    EXPECT_NEAR(r->cycles[0].qMin, -target, 0.03 * target);
+    EXPECT_LE(r->volumeDrift, 1e-10);
+    EXPECT_LT(r->cycles.back().pEnd, r->p0);
+  }
+  EXPECT_LT(high.cycles.back().pEnd, low.cycles.back().pEnd);
+  EXPECT_GT(high.csa, low.csa);  // a stiffer response is asked for less strain
+  EXPECT_NEAR(high.csr, 0.6, 0.012);
+}
+
+}  // namespace
+}  // namespace sgf
