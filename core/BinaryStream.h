@@ -41,4 +41,12 @@ void getVector(std::istream& in, std::vector<T>& v, std::uint64_t maxSize = 1ull
   if (!in) throw Error(ErrorKind::Runtime, "engine state truncated");
 }
 
+inline void putString(std::ostream& out, const std::string& s) { putVector(out, std::vector<char>(s.begin(), s.end())); }
+
+inline std::string getString(std::istream& in) {
+  std::vector<char> v;
+  getVector(in, v, 1u << 24);
+  return {v.begin(), v.end()};
+}
+
 }  // namespace sgf::binary

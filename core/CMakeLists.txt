@@ -7,6 +7,7 @@ add_library(sgf_core STATIC
   IsotropicCompression.cc
   PeriodicCell.cc
   RandomPacking.cc
+  RealizationResult.cc
   RandomStream.cc
 )
 target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

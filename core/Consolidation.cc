@@ -60,7 +60,8 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   double mu = o.initialFrictionDeg;
   while (engine.voidRatio() > o.targetVoidRatio) {
     if (mu == 0) outOfReach(o, engine.voidRatio(), "at zero friction: the target is denser than this sample gets");
-    mu = std::atan(o.frictionFactor * std::tan(mu * M_PI / 180)) * 180 / M_PI;
+    mu = o.frictionStepDeg > 0 ? mu - o.frictionStepDeg
+                               : std::atan(o.frictionFactor * std::tan(mu * M_PI / 180)) * 180 / M_PI;
     if (mu < o.minFrictionDeg) mu = 0;
     law.frictionDeg = mu;
     engine.setContactParams(law);

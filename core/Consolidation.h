@@ -1,7 +1,7 @@
 #pragma once
 // Driver: consolidation of a gas-like cloud to σ0 and a target void ratio e0 (METHOD.md §4).
 //   1. isotropic compression to σ0 with the final stiffness and a high initial friction;
-//   2. holding σ0, friction lowered step by step (tan μ × frictionFactor) until e ≤ e0; the servo stops
+//   2. holding σ0, friction lowered step by step (tan μ × frictionFactor, or μ − frictionStepDeg) until e ≤ e0; the servo stops
 //      the moment e crosses e0, so e0 is met to one step's strain instead of one friction step's jump;
 //   3. the calibrated contact parameters swapped in without moving a particle, the volume held fixed
 //      while the stress re-stabilises; if p then drifts from σ0 by more than the tolerance, an isotropic
@@ -18,7 +18,8 @@ struct ConsolidationOptions {
   double sigma0 = 1e5;                 // [Pa]
   double targetVoidRatio = 0.608;      // e0
   double initialFrictionDeg = 30;      // μ of step 1 [°]
-  double frictionFactor = 0.7;         // tan μ multiplied by this at each reduction
+  double frictionFactor = 0.7;         // tan μ multiplied by this at each reduction ...
+  double frictionStepDeg = 0;          // ... or, when > 0, μ lowered by this many degrees
   double minFrictionDeg = 0.5;         // below this the next step is μ = 0
   bool rollingDuringCompression = false;  // the calibrated rolling resistance during steps 1–2 (else off)
   double pressureTolerance = 0.01;     // |σ_kk − σ0|/σ0 for equilibrium

@@ -98,15 +98,6 @@ CyclicTriaxialTest::CyclicTriaxialTest(Engine& engine, const CyclicTestOptions& 
 
 namespace {
 constexpr std::uint64_t kTestMagic = 0x31304c4359434753ull;  // "SGCYCL01"
-
-void putString(std::ostream& out, const std::string& s) {
-  binary::putVector(out, std::vector<char>(s.begin(), s.end()));
-}
-std::string getString(std::istream& in) {
-  std::vector<char> v;
-  binary::getVector(in, v);
-  return {v.begin(), v.end()};
-}
 }  // namespace
 
 void CyclicTriaxialTest::save(std::ostream& out) const {
