@@ -156,7 +156,9 @@ TEST(ContactLaw, RollingMomentSaturatesAtCap) {
     e.step();
     const double mr = e.contactList().rollingMoment[0].norm();
     const double elastic = kr * spin * e.time();
-    if (elastic < 0.95 * cap) EXPECT_NEAR(mr, elastic, 0.02 * elastic + 1e-30) << "step " << k;
+    if (elastic < 0.95 * cap) {
+      EXPECT_NEAR(mr, elastic, 0.02 * elastic + 1e-30) << "step " << k;
+    }
     if (elastic > 1.05 * cap) {
       yielded = true;
       EXPECT_NEAR(mr, cap, 1e-6 * cap) << "step " << k;

@@ -47,7 +47,9 @@ TEST(Engine, EnergyLedgerClosesOverACompression) {
     EXPECT_GT(g.boundaryWork, 0.0);
     EXPECT_GT(g.frictionDissipation, 0.0);
     EXPECT_GT(g.dampingDissipation, 0.0);
-    if (rolling) EXPECT_GT(g.rollingDissipation, 0.0);
+    if (rolling) {
+      EXPECT_GT(g.rollingDissipation, 0.0);
+    }
     EXPECT_LT(std::abs(e.energyImbalance()), 0.01 * g.boundaryWork) << "rolling " << rolling;
   }
 }

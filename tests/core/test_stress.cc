@@ -35,7 +35,9 @@ TEST(Stress, SimpleCubicLatticeEqualsAnalyticValue) {
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(s(i, i), expected, 1e-12 * expected);
     for (int j = 0; j < 3; ++j)
-      if (i != j) EXPECT_NEAR(s(i, j), 0.0, 1e-12 * expected);
+      if (i != j) {
+        EXPECT_NEAR(s(i, j), 0.0, 1e-12 * expected);
+      }
   }
   EXPECT_NEAR(e.meanStress(), expected, 1e-12 * expected);
   EXPECT_NEAR(e.deviatorStress(), 0.0, 1e-12 * expected);
