@@ -176,7 +176,7 @@ void CyclicTriaxialTest::stepOnce() {
   }
   // The inertial guard, then the stopping rule.
   const double inertial = engine_.inertialNumber(stress ? appliedRateMax_ : strainRateMax, diameter_, r_.p0);
-  if (!warned_ && inertial > o_.inertialLimit) {
+  if (!warned_ && inertial > o_.inertialLimit * (1 + 1e-3)) {  // time scaling aims at the limit itself
     std::ostringstream os;
     os << "inertial number " << inertial << " exceeds the quasi-static limit " << o_.inertialLimit
        << ": lower the frequency or the density scaling";

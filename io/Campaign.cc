@@ -1,7 +1,562 @@
 #include "Campaign.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
 #include "Error.h"
+#include "YamlSchema.h"
+#include "YamlTree.h"
+
+#ifndef SGF_MATERIALS_DIR
+#define SGF_MATERIALS_DIR ""
+#endif
 
 namespace sgf {
-CampaignSpec loadCampaign(const std::string& path) { badInput(path + ": campaign files are not read yet"); }
+
+namespace fs = std::filesystem;
+using yaml::Document;
+using yaml::MapReader;
+using yaml::Node;
+using yaml::Range;
+
+namespace {
+
+// Every key of schema 1, section by section: the readers below refuse anything else, and a key typed
+// in the wrong section is suggested where it belongs. README.md documents each one.
+const yaml::KeyIndex kSchema = {
+    {"",
+     {"schema", "campaign", "material", "sample", "contact", "consolidation", "test", "numerics", "outputs",
+      "checkpoint"}},
+    {"campaign", {"name", "type", "seed", "output"}},
+    {"material", {"file", "name", "psd", "specific_gravity", "e_max", "e_min"}},
+    {"sample",
+     {"cov", "realizations", "particles", "cell_policy", "cell_size_mm", "drawing", "d_fines_mm",
+      "cloud_solid_fraction"}},
+    {"contact",
+     {"law", "k_per_m", "young_modulus_MPa", "combination", "shear_ratio", "friction_deg", "rolling", "alpha_r",
+      "eta_r", "twisting", "alpha_tw", "eta_tw"}},
+    {"consolidation",
+     {"sigma0_kPa", "e0", "initial_friction_deg", "friction_factor", "friction_step_deg", "min_friction_deg",
+      "rolling_during_compression", "pressure_tolerance", "unbalanced_tolerance", "max_strain_per_step", "max_steps"}},
+    {"test",
+     {"csa_percent", "frequency_Hz", "time_scaling", "target_inertial_number", "max_cycles", "cycles_after_first",
+      "delta_f", "p_ratio", "nu_criterion", "fractional_nu"}},
+    {"numerics",
+     {"density_kg_m3", "damping", "time_step_factor", "fixed_time_step_s", "skin_factor", "inertial_limit",
+      "inertial_action"}},
+    {"outputs", {"history_per_cycle", "packings", "fabric"}},
+    {"checkpoint", {"interval_s"}},
+};
+
+const std::vector<std::string>& keysOf(const std::string& section) {
+  for (const auto& [name, keys] : kSchema)
+    if (name == section) return keys;
+  throw Error(ErrorKind::Runtime, "campaign schema: no section " + section);
+}
+
+const std::vector<std::string> kMaterialFileKeys = {"name", "psd", "specific_gravity", "e_max", "e_min"};
+constexpr const char* kBuiltinDefault = "ottawa_f65";
+constexpr std::size_t kMaxSieves = 1000, kMaxCovLevels = 1000, kMaxCsa = 100;
+
+std::string item(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+std::string displayPath(const fs::path& p) { return p.lexically_normal().string(); }
+
+// A campaign's relative paths are relative to its own folder, so a campaign can be run from anywhere.
+fs::path besideCampaign(const std::string& campaignPath, const std::string& relative) {
+  const fs::path rel(relative);
+  if (rel.is_absolute()) return rel;
+  return fs::path(campaignPath).parent_path() / rel;
+}
+
+fs::path executableDir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+std::vector<std::string> builtinNames() {
+  std::set<std::string> names;
+  for (const std::string& dir : builtinMaterialDirs()) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".yaml") names.insert(e.path().stem().string());
+  }
+  return {names.begin(), names.end()};
+}
+
+// ---- material ----------------------------------------------------------------------------------------
+
+void readPsd(const MapReader& m, MaterialSpec& out) {
+  const std::string accepted = "a list of [size_mm, percent_finer] rows, at least 2 and at most 1000";
+  const Node* psd = m.list("psd", kMaxSieves, accepted);
+  if (!psd) m.failAt("psd", "is missing", accepted);
+  if (psd->items.size() < 2) m.failAt("psd", "has only one row", accepted);
+  const Document& doc = m.document();
+  const std::string path = m.keyPath("psd");
+  const Range size = Range::positive(1000, "mm"), percent = Range::closed(0, 100, "%");
+  for (std::size_t i = 0; i < psd->items.size(); ++i) {
+    const Node& row = psd->items[i];
+    if (row.kind != Node::Kind::Sequence || row.items.size() != 2)
+      yaml::fail(doc, row.mark, item(path, i), "is " + yaml::describe(row) + ", not a [size_mm, percent_finer] pair",
+                 "two numbers: a sieve size in (0, 1000] mm and a percent finer in [0, 100]");
+    const double d = readNumber(doc, row.items[0], item(item(path, i), 0), size);
+    const double p = readNumber(doc, row.items[1], item(item(path, i), 1), percent);
+    if (i > 0 && !(d * 1e-3 > out.sieveSize.back()))
+      yaml::fail(doc, row.items[0].mark, item(item(path, i), 0),
+                 "sieve size " + yaml::shorten(row.items[0].scalar) + " mm is not larger than the previous row's " +
+                     yaml::formatNumber(out.sieveSize.back() * 1e3) + " mm",
+                 "sieve sizes strictly increasing from fine to coarse");
+    if (i > 0 && p < out.percentFiner.back())
+      yaml::fail(doc, row.items[1].mark, item(item(path, i), 1),
+                 "percent finer " + yaml::shorten(row.items[1].scalar) + " is below the previous row's " +
+                     yaml::formatNumber(out.percentFiner.back()),
+                 "percent finer non-decreasing with sieve size");
+    out.sieveSize.push_back(d * 1e-3);
+    out.percentFiner.push_back(p);
+  }
+  if (out.percentFiner.back() != 100) {
+    const Node& last = psd->items.back().items[1];
+    yaml::fail(doc, last.mark, item(item(path, psd->items.size() - 1), 1),
+               "the coarsest sieve has " + yaml::shorten(last.scalar) + " % finer", "100 at the last (coarsest) sieve");
+  }
+}
+
+// The keys a material file and an inline material share.
+void readMaterialBody(const MapReader& m, MaterialSpec& out, const std::string& defaultName) {
+  out.name = m.string("name", defaultName);
+  readPsd(m, out);
+  out.specificGravity = m.number("specific_gravity", 2.65, Range::positive(10));
+  if (m.has("e_max")) out.eMax = m.number("e_max", 0, Range::positive(5));
+  if (m.has("e_min")) out.eMin = m.number("e_min", 0, Range::positive(5));
+  if (out.eMax && out.eMin && !(*out.eMin < *out.eMax))
+    m.failAt("e_min", yaml::formatNumber(*out.eMin) + " is not below e_max " + yaml::formatNumber(*out.eMax),
+             "e_min < e_max");
+}
+
+MaterialSpec readMaterialFile(const std::string& path, const std::string& defaultName) {
+  const Document doc = yaml::readYamlFile(path, "material file");
+  if (doc.root.isNull()) yaml::fail(doc, doc.root.mark, "", "the material file is empty", "a map with at least 'psd'");
+  const MapReader m(doc, &doc.root, "", kMaterialFileKeys);
+  MaterialSpec out;
+  readMaterialBody(m, out, defaultName);
+  out.source = path;
+  return out;
+}
+
+MaterialSpec readMaterial(const MapReader& root, const std::string& campaignPath) {
+  const MapReader m = root.section("material", keysOf("material"));
+  const std::string accepted = "either 'file' (a YAML file or a built-in name such as " + std::string(kBuiltinDefault) +
+                               ") or an inline 'psd' table";
+  std::string file = kBuiltinDefault;  // no material section: the project's default sand
+  if (m.has("file")) {
+    for (const char* inlineKey : {"name", "psd", "specific_gravity", "e_max", "e_min"})
+      if (m.has(inlineKey)) m.failAt(inlineKey, "is given together with 'file'", accepted + ", not both");
+    file = m.string("file", "");
+  } else if (m.has("psd")) {
+    MaterialSpec out;
+    readMaterialBody(m, out, "inline");
+    out.source = "inline";
+    return out;
+  } else if (root.has("material")) {
+    root.failAt("material", "has neither 'file' nor 'psd'", accepted);
+  }
+
+  // A word without '/' or '.' names a built-in material; anything else is a path.
+  const bool builtin = file.find('/') == std::string::npos && file.find('.') == std::string::npos;
+  if (builtin) {
+    for (const std::string& dir : builtinMaterialDirs()) {
+      const fs::path p = fs::path(dir) / (file + ".yaml");
+      std::error_code ec;
+      if (fs::is_regular_file(p, ec)) return readMaterialFile(displayPath(p), file);
+    }
+    const std::vector<std::string> names = builtinNames();
+    std::string hint;
+    if (auto near = yaml::nearest(file, names)) hint = "did you mean '" + *near + "'?";
+    m.failAt("file",
+             yaml::quoted(file) + " is not a built-in material (searched " +
+                 yaml::joinChoices(builtinMaterialDirs(), " and ") + ")",
+             "a YAML file relative to the campaign's folder, or a built-in name: " +
+                 (names.empty() ? std::string("none installed") : yaml::joinChoices(names)),
+             hint);
+  }
+  const std::string resolved = displayPath(besideCampaign(campaignPath, file));
+  std::error_code ec;
+  if (!fs::exists(resolved, ec))
+    m.failAt(
+        "file", yaml::quoted(file, 200) + " does not exist (looked for " + yaml::shorten(resolved, 200) + ")",
+        "a YAML file relative to the campaign's folder, or a built-in name such as " + std::string(kBuiltinDefault));
+  return readMaterialFile(resolved, fs::path(file).stem().string());
+}
+
+// ---- sections ------------------------------------------------------------------------------------------
+
+void readCampaignSection(const MapReader& root, const LoadOptions& options, CampaignSpec& spec) {
+  const MapReader m = root.section("campaign", keysOf("campaign"));
+  const std::string nameRule = "1 to 64 letters, digits, '_', '-' or '.', not starting with '.' or '-'";
+  const std::string stem = fs::path(spec.sourcePath).stem().string();
+  spec.name = m.string("name", stem);
+  const bool nameOk = !spec.name.empty() && spec.name.size() <= 64 && spec.name[0] != '.' && spec.name[0] != '-' &&
+                      std::all_of(spec.name.begin(), spec.name.end(), [](char c) {
+                        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                      });
+  if (!nameOk) {
+    if (m.has("name")) m.failAt("name", yaml::quoted(spec.name) + " is not a valid campaign name", nameRule);
+    m.failAt("name",
+             "the default name from the file name, " + yaml::quoted(spec.name) + ", is not a valid campaign name",
+             "set campaign.name to " + nameRule);
+  }
+
+  // Morris designs and calibration are planned campaign types: name them as such, not as typos.
+  const std::string type = m.string("type", "sweep");
+  if (type == "morris" || type == "calibrate")
+    m.failAt("type", "'" + type + "' is not available yet (only sweeps are built)", "sweep");
+  if (type != "sweep") {
+    const auto near = yaml::nearest(type, {"sweep", "morris", "calibrate"});
+    m.failAt("type", yaml::quoted(type) + " is not a campaign type", "sweep (morris and calibrate are planned)",
+             near ? "did you mean '" + *near + "'?" : "");
+  }
+  spec.type = CampaignType::Sweep;
+  spec.seed = m.unsignedInteger("seed", 1);
+
+  // The store: --output wins, else campaign.output (relative to the campaign's folder), else <name>.h5.
+  fs::path store;
+  if (!options.outputOverride.empty()) {
+    store = options.outputOverride;
+  } else {
+    const std::string out = m.string("output", spec.name + ".h5");
+    if (out.empty()) m.failAt("output", "is empty", "a file path for the HDF5 store");
+    store = besideCampaign(spec.sourcePath, out);
+  }
+  spec.storePath = displayPath(store);
+  const std::string accepted = "a file path in an existing folder";
+  if (spec.storePath.empty() || spec.storePath.back() == '/') {
+    if (!options.outputOverride.empty())
+      badInput("--output: '" + options.outputOverride + "' is a folder; accepted: " + accepted);
+    m.failAt("output", yaml::quoted(spec.storePath, 200) + " is a folder", accepted);
+  }
+  const fs::path parent = fs::path(spec.storePath).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    const std::string what = "the store's folder " + yaml::quoted(parent.string(), 200) + " does not exist";
+    if (!options.outputOverride.empty()) badInput("--output: " + what + "; accepted: " + accepted);
+    m.failAt("output", what, accepted);
+  }
+}
+
+void readSample(const MapReader& root, CampaignSpec& spec) {
+  const MapReader m = root.section("sample", keysOf("sample"));
+  SamplingSpec& s = spec.sample;
+  const std::size_t sieves = spec.material.sieveSize.size();
+  const std::string accepted =
+      "a list of COVs, each a number in [0, 1] or a list of " + std::to_string(sieves) + " numbers (one per sieve)";
+  const Range covRange = Range::closed(0, 1);
+  if (const Node* list = m.list("cov", kMaxCovLevels, accepted)) {
+    const Document& doc = m.document();
+    for (std::size_t i = 0; i < list->items.size(); ++i) {
+      const Node& n = list->items[i];
+      const std::string path = item(m.keyPath("cov"), i);
+      CovLevel level;
+      if (n.kind == Node::Kind::Sequence) {
+        if (n.items.size() != sieves)
+          yaml::fail(doc, n.mark, path,
+                     "has " + std::to_string(n.items.size()) + " per-sieve values for a PSD of " +
+                         std::to_string(sieves) + " sieves",
+                     accepted);
+        double sum = 0;
+        for (std::size_t j = 0; j < n.items.size(); ++j) {
+          level.perSieve.push_back(readNumber(doc, n.items[j], item(path, j), covRange));
+          sum += level.perSieve.back();
+        }
+        level.value = sum / static_cast<double>(sieves);
+      } else {
+        if (n.kind != Node::Kind::Scalar)
+          yaml::fail(doc, n.mark, path, "is " + yaml::describe(n) + ", not a COV", accepted);
+        level.value = readNumber(doc, n, path, covRange);
+      }
+      // Two levels with one seed key would draw identical samples: refuse rather than duplicate work.
+      for (std::size_t j = 0; j < s.cov.size(); ++j)
+        if (s.cov[j].seedKey() == level.seedKey())
+          yaml::fail(doc, n.mark, path,
+                     "repeats cov[" + std::to_string(j) + "] (both " + yaml::formatNumber(level.value) +
+                         (level.perSieve.empty() ? "" : " on average over the sieves, which seeds the random streams") +
+                         ")",
+                     "distinct COV levels");
+      s.cov.push_back(std::move(level));
+    }
+  } else {
+    s.cov = {CovLevel{0.05, {}}};
+  }
+  s.realizations = m.integer("realizations", 10, 1, 1'000'000);
+  s.particles = m.integer("particles", 3000, 10, 5'000'000);  // the generator's own cap
+  s.cellPolicy =
+      static_cast<CellPolicy>(m.choice("cell_policy", 0, {"particles", "fixed_cell", "fixed_cell_and_count"}));
+  s.cellSize = 1e-3 * m.number("cell_size_mm", 4, Range::positive(1000, "mm"));
+  s.drawing = m.choice("drawing", 0, {"mass", "number"}) == 0 ? SizeBasis::Mass : SizeBasis::Number;
+  s.dFines = 1e-3 * m.number("d_fines_mm", 0.075, Range::positive(1000, "mm"));
+  s.cloudSolidFraction = m.number("cloud_solid_fraction", 0.3, Range{0, 0.6, true, false, ""});
+
+  // The cloud is compressed to the target, so it must start looser than e0's solid fraction.
+  const double target = 1 / (1 + spec.consolidation.e0);
+  if (!(s.cloudSolidFraction < target))
+    m.failAt("cloud_solid_fraction",
+             yaml::formatNumber(s.cloudSolidFraction) + " is not below the target solid fraction 1/(1 + e0) = " +
+                 yaml::formatNumber(std::round(target * 1e4) / 1e4),
+             "a cloud looser than the consolidated sample");
+}
+
+void readContact(const MapReader& root, ContactSpec& c) {
+  const MapReader m = root.section("contact", keysOf("contact"));
+  c.law = m.choice("law", 0, {"pressure_scaled", "young"}) == 0 ? StiffnessLaw::PressureScaled : StiffnessLaw::Young;
+  c.k = m.number("k_per_m", 2e7, Range::positive(1e15, "1/m"));
+  c.youngModulus = 1e6 * m.number("young_modulus_MPa", 200, Range::positive(1e7, "MPa"));
+  c.combination = m.choice("combination", 0, {"series", "harmonic_mean"}) == 0 ? StiffnessCombination::Series
+                                                                               : StiffnessCombination::HarmonicMean;
+  c.shearRatio = m.number("shear_ratio", 0.2, Range::positive(1));
+  c.frictionDeg = m.number("friction_deg", 15, Range::closed(0, 89, "degrees"));
+  c.rolling = m.boolean("rolling", true);
+  c.alphaR = m.number("alpha_r", 3, Range::closed(0, 100));
+  c.etaR = m.number("eta_r", 0.1, Range::closed(0, 10));
+  c.twisting = m.boolean("twisting", false);
+  c.alphaTw = m.number("alpha_tw", 1, Range::closed(0, 100));
+  c.etaTw = m.number("eta_tw", 0.1, Range::closed(0, 10));
+}
+
+void readConsolidation(const MapReader& root, ConsolidationSpec& c) {
+  const MapReader m = root.section("consolidation", keysOf("consolidation"));
+  c.sigma0 = 1e3 * m.number("sigma0_kPa", 100, Range::positive(1e5, "kPa"));
+  c.e0 = m.number("e0", 0.608, Range::positive(3));
+  c.initialFrictionDeg = m.number("initial_friction_deg", 30, Range::closed(0, 89, "degrees"));
+  c.frictionFactor = m.number("friction_factor", 0.7, Range{0, 1, true, true, ""});
+  c.frictionStepDeg = m.number("friction_step_deg", 0, Range::closed(0, 89, "degrees"));
+  c.minFrictionDeg = m.number("min_friction_deg", 0.5, Range::closed(0, 89, "degrees"));
+  c.rollingDuringCompression = m.boolean("rolling_during_compression", false);
+  c.pressureTolerance = m.number("pressure_tolerance", 0.01, Range::positive(0.5));
+  c.unbalancedTolerance = m.number("unbalanced_tolerance", 1e-3, Range::positive(1));
+  c.maxStrainPerStep = m.number("max_strain_per_step", 1e-4, Range::positive(0.1));
+  c.maxSteps = m.integer("max_steps", 2'000'000, 1, 1'000'000'000'000);
+}
+
+void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpec& t) {
+  const MapReader m = root.section("test", keysOf("test"));
+  const Range csaRange = Range{0, 10, true, false, "%"};
+  const std::string accepted = "a list of distinct strain amplitudes, each " + csaRange.text();
+  if (const Node* list = m.list("csa_percent", kMaxCsa, accepted)) {
+    for (std::size_t i = 0; i < list->items.size(); ++i) {
+      const std::string path = item(m.keyPath("csa_percent"), i);
+      const double csa = 1e-2 * readNumber(m.document(), list->items[i], path, csaRange);
+      for (std::size_t j = 0; j < t.csa.size(); ++j)
+        if (t.csa[j] == csa)
+          yaml::fail(m.document(), list->items[i].mark, path, "repeats csa_percent[" + std::to_string(j) + "]",
+                     accepted);
+      t.csa.push_back(csa);
+    }
+  } else {
+    t.csa = {0.001, 0.002, 0.004};
+  }
+  t.frequency = m.number("frequency_Hz", 0.0083, Range::positive(1e6, "Hz"));
+  t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", 0, {"none", "frequency", "density"}));
+  t.targetInertialNumber = m.number("target_inertial_number", 1e-3, Range::positive(1));
+  t.maxCycles = m.integer("max_cycles", 200, 1, 100'000, "cycles");
+  t.cyclesAfterFirst = m.integer("cycles_after_first", 3, 0, 100'000, "cycles");
+  t.deltaF = m.number("delta_f", 0.05, Range{0, 1, true, true, ""});
+  t.pressureRatio = m.number("p_ratio", 0.05, Range{0, 1, true, true, ""});
+  t.nuCriterion =
+      m.choice("nu_criterion", 0, {"delta", "p_ratio"}) == 0 ? NuCriterion::Degradation : NuCriterion::PressureRatio;
+  t.fractionalNu = m.boolean("fractional_nu", true);
+
+  if (t.timeScaling != TimeScaling::None && t.targetInertialNumber > numerics.inertialLimit)
+    m.failAt("target_inertial_number",
+             yaml::formatNumber(t.targetInertialNumber) + " is above numerics.inertial_limit " +
+                 yaml::formatNumber(numerics.inertialLimit),
+             "a target at most numerics.inertial_limit (raise the limit explicitly to accept a faster test)");
+}
+
+void readNumerics(const MapReader& root, NumericsSpec& n) {
+  const MapReader m = root.section("numerics", keysOf("numerics"));
+  n.density = m.number("density_kg_m3", 1e13, Range::positive(1e20, "kg/m^3"));
+  n.damping = m.number("damping", 0.2, Range{0, 1, false, true, ""});
+  n.timeStepFactor = m.number("time_step_factor", 0.5, Range::positive(1));
+  n.fixedTimeStep = m.number("fixed_time_step_s", 0, Range::closed(0, 1e6, "s"));
+  n.skinFactor = m.number("skin_factor", 0.3, Range::positive(2));
+  n.inertialLimit = m.number("inertial_limit", 1e-3, Range::positive(1));
+  n.inertialAction =
+      m.choice("inertial_action", 0, {"warn", "fail"}) == 0 ? InertialAction::Warn : InertialAction::Fail;
+}
+
+void readOutputs(const MapReader& root, OutputsSpec& o) {
+  const MapReader m = root.section("outputs", keysOf("outputs"));
+  o.historyPerCycle = m.integer("history_per_cycle", 0, 0, 100'000, "samples per cycle");
+  o.packings = m.boolean("packings", false);
+  o.fabric = m.boolean("fabric", false);
+}
+
+void readCheckpoint(const MapReader& root, CheckpointSpec& c) {
+  const MapReader m = root.section("checkpoint", keysOf("checkpoint"));
+  c.interval = m.number("interval_s", 600, Range::closed(0, 1e7, "s"));
+}
+
+CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
+  const std::vector<std::string> sections(keysOf("").begin() + 1, keysOf("").end());
+  const std::string top = "a map with 'schema: 1' and the sections " + yaml::joinChoices(sections, " and ");
+  if (doc.root.isNull()) yaml::fail(doc, doc.root.mark, "", "the campaign file is empty", top);
+  const MapReader root(doc, &doc.root, "", keysOf(""), doc.root.mark, &kSchema);
+
+  CampaignSpec spec;
+  spec.sourcePath = doc.path;
+  spec.sourceText = doc.text;
+  if (!root.has("schema"))
+    yaml::fail(doc, doc.root.mark, "schema", "is missing", "schema: 1 as the version of this format");
+  spec.schema = static_cast<int>(root.integer("schema", 0, 0, 1'000'000));
+  if (spec.schema != kCampaignSchemaVersion)
+    root.failAt("schema", "version " + std::to_string(spec.schema) + " is not supported by this sgf-mc",
+                std::to_string(kCampaignSchemaVersion));
+
+  // Sections in dependency order: the COV list needs the PSD's length, the cloud check e0, the test the
+  // numerics; the campaign section last, so that no store path is looked at before the rest is valid.
+  spec.material = readMaterial(root, spec.sourcePath);
+  readConsolidation(root, spec.consolidation);
+  readSample(root, spec);
+  readContact(root, spec.contact);
+  readNumerics(root, spec.numerics);
+  readTest(root, spec.numerics, spec.test);
+  readOutputs(root, spec.outputs);
+  readCheckpoint(root, spec.checkpoint);
+  readCampaignSection(root, options, spec);
+  return spec;
+}
+
+}  // namespace
+
+CampaignSpec loadCampaign(const std::string& path, const LoadOptions& options) {
+  return buildSpec(yaml::readYamlFile(path, "campaign file"), options);
+}
+
+CampaignSpec parseCampaign(const std::string& path, std::string text, const LoadOptions& options) {
+  return buildSpec(yaml::parseYamlText(path, std::move(text)), options);
+}
+
+ContactParams contactParams(const CampaignSpec& spec) {
+  const ContactSpec& c = spec.contact;
+  ContactParams p;
+  p.law = c.law;
+  p.k = c.k;
+  p.sigma0 = spec.consolidation.sigma0;
+  p.youngModulus = c.youngModulus;
+  p.combination = c.combination;
+  p.shearRatio = c.shearRatio;
+  p.frictionDeg = c.frictionDeg;
+  p.rolling = c.rolling;
+  p.alphaR = c.alphaR;
+  p.etaR = c.etaR;
+  p.twisting = c.twisting;
+  p.alphaTw = c.alphaTw;
+  p.etaTw = c.etaTw;
+  return p;
+}
+
+EngineSettings engineSettings(const CampaignSpec& spec) {
+  const NumericsSpec& n = spec.numerics;
+  EngineSettings s;
+  s.density = n.density;
+  s.damping = n.damping;
+  s.timeStepFactor = n.timeStepFactor;
+  s.fixedTimeStep = n.fixedTimeStep;
+  s.skinFactor = n.skinFactor;
+  return s;
+}
+
+ParticleSizeDistribution targetPsd(const CampaignSpec& spec) {
+  return ParticleSizeDistribution(spec.material.sieveSize, spec.material.percentFiner);
+}
+
+SampleSpec sampleSpec(const CampaignSpec& spec) {
+  const SamplingSpec& s = spec.sample;
+  SampleSpec out;
+  out.policy = s.cellPolicy;
+  out.particleCount = static_cast<std::size_t>(s.particles);
+  out.cellEdge = s.cellSize;
+  out.voidRatio = spec.consolidation.e0;
+  out.cloudSolidFraction = s.cloudSolidFraction;
+  out.drawBy = s.drawing;
+  out.finesSize = s.dFines;
+  return out;
+}
+
+ConsolidationOptions consolidationOptions(const CampaignSpec& spec) {
+  const ConsolidationSpec& c = spec.consolidation;
+  ConsolidationOptions out;
+  out.sigma0 = c.sigma0;
+  out.targetVoidRatio = c.e0;
+  out.initialFrictionDeg = c.initialFrictionDeg;
+  out.frictionFactor = c.frictionFactor;
+  out.frictionStepDeg = c.frictionStepDeg;
+  out.minFrictionDeg = c.minFrictionDeg;
+  out.rollingDuringCompression = c.rollingDuringCompression;
+  out.pressureTolerance = c.pressureTolerance;
+  out.unbalancedTolerance = c.unbalancedTolerance;
+  out.maxStrainPerStep = c.maxStrainPerStep;
+  out.maxStepsPerStage = static_cast<std::uint64_t>(c.maxSteps);
+  return out;
+}
+
+CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa) {
+  const CyclicTestSpec& t = spec.test;
+  CyclicTestOptions out;
+  out.control = CyclicControl::Strain;
+  out.csa = csa;
+  out.frequency = t.frequency;
+  out.sigma0 = spec.consolidation.sigma0;
+  out.deltaFailure = t.deltaF;
+  out.pressureRatio = t.pressureRatio;
+  out.cyclesAfterFirst = static_cast<int>(t.cyclesAfterFirst);
+  out.cycleCap = static_cast<int>(t.maxCycles);
+  out.inertialLimit = spec.numerics.inertialLimit;
+  out.refuseAboveInertialLimit = spec.numerics.inertialAction == InertialAction::Fail;
+  return out;
+}
+
+std::vector<std::string> campaignKeyPaths() {
+  std::vector<std::string> paths = {"schema"};
+  for (const auto& [section, keys] : kSchema)
+    if (!section.empty())
+      for (const std::string& key : keys) paths.push_back(section + "." + key);
+  return paths;
+}
+
+std::vector<std::string> builtinMaterialDirs() {
+  // The source tree first (a build finds the project's own copy), then beside the binary (an install).
+  std::vector<std::string> dirs;
+  if (std::string(SGF_MATERIALS_DIR).size() > 0) dirs.push_back(SGF_MATERIALS_DIR);
+  const fs::path exe = executableDir();
+  if (!exe.empty()) dirs.push_back((exe / "materials").string());
+  return dirs;
+}
+
+const char* toString(CampaignType) { return "sweep"; }
+const char* yamlName(CellPolicy p) {
+  switch (p) {
+    case CellPolicy::Particles: return "particles";
+    case CellPolicy::FixedCell: return "fixed_cell";
+    case CellPolicy::FixedCellAndCount: return "fixed_cell_and_count";
+  }
+  return "?";
+}
+const char* yamlName(SizeBasis b) { return b == SizeBasis::Mass ? "mass" : "number"; }
+const char* toString(TimeScaling t) {
+  switch (t) {
+    case TimeScaling::None: return "none";
+    case TimeScaling::Frequency: return "frequency";
+    case TimeScaling::Density: return "density";
+  }
+  return "?";
+}
+const char* toString(NuCriterion c) { return c == NuCriterion::Degradation ? "delta" : "p_ratio"; }
+const char* toString(InertialAction a) { return a == InertialAction::Warn ? "warn" : "fail"; }
+const char* toString(StiffnessLaw l) { return l == StiffnessLaw::PressureScaled ? "pressure_scaled" : "young"; }
+const char* toString(StiffnessCombination c) { return c == StiffnessCombination::Series ? "series" : "harmonic_mean"; }
+
 }  // namespace sgf

@@ -1,10 +1,190 @@
 #pragma once
-// Placeholder: the campaign schema (issue 2) is being written; see Campaign.cc.
+// A campaign file (YAML, `schema: 1`) turned into an immutable, validated spec. The spec holds SI
+// units (m, s, kg, Pa; angles in degrees like ContactParams, strain amplitudes as fractions); the
+// YAML keys carry friendlier units in their names (sigma0_kPa, csa_percent, d_fines_mm, ...).
+// Every key, its default, unit and accepted range: README.md, "Campaign file reference".
+//
+// loadCampaign() reads, never writes: bad input throws sgf::Error(BadInput) with a one-line message
+//   FILE:LINE:COL: key.path: what is wrong; accepted: ...[; did you mean 'x'?]
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "Consolidation.h"
+#include "CundallStrack.h"
+#include "CyclicTriaxialTest.h"
+#include "Engine.h"
+#include "ParticleSizeDistribution.h"
+#include "SampleGenerator.h"
 
 namespace sgf {
-struct CampaignSpec {
-  std::string name;
+
+inline constexpr int kCampaignSchemaVersion = 1;
+
+// CellPolicy and SizeBasis are core's (SampleGenerator.h), StiffnessLaw and StiffnessCombination
+// core's too (CundallStrack.h): the spec speaks the engine's language where the engine has a word.
+enum class CampaignType { Sweep };                           // morris and calibrate come later
+enum class TimeScaling { None, Frequency, Density };
+enum class NuCriterion { Degradation, PressureRatio };       // which criterion defines N_U
+enum class InertialAction { Warn, Fail };
+
+/// A particle size distribution: sieve sizes and mass percent finer, fine to coarse.
+struct MaterialSpec {
+  std::string name;                       // e.g. "Ottawa F65"
+  std::string source;                     // the file it was read from, or "inline"
+  std::vector<double> sieveSize;          // d_i [m], strictly increasing
+  std::vector<double> percentFiner;       // P_i [%], non-decreasing within [0, 100], last = 100
+  double specificGravity = 2.65;          // G_s [-]
+  std::optional<double> eMax, eMin;       // index void ratios [-], for reports
 };
-CampaignSpec loadCampaign(const std::string& path);
+
+/// One level of the COV sweep: a number for every sieve, or one per sieve.
+struct CovLevel {
+  double value = 0;                       // the scalar COV, or the mean of the per-sieve values
+  std::vector<double> perSieve;           // empty: `value` at every sieve
+
+  /// The COV entering the random streams' seeds (METHOD.md "Seeds"): `value`, which the loader
+  /// keeps unique across levels.
+  double seedKey() const { return value; }
+  double at(std::size_t sieve) const { return perSieve.empty() ? value : perSieve[sieve]; }
+  /// One value or one per sieve, as the PSD perturbation takes them.
+  std::vector<double> values() const { return perSieve.empty() ? std::vector<double>{value} : perSieve; }
+};
+
+struct SamplingSpec {
+  std::vector<CovLevel> cov;
+  std::int64_t realizations = 10;         // per COV level
+  std::int64_t particles = 3000;          // requested count (policies particles, fixed_cell_and_count)
+  CellPolicy cellPolicy = CellPolicy::Particles;
+  double cellSize = 4e-3;                 // [m] cube edge (policies fixed_cell, fixed_cell_and_count)
+  SizeBasis drawing = SizeBasis::Mass;
+  double dFines = 0.075e-3;               // [m] fines limit for the fines content
+  double cloudSolidFraction = 0.3;        // solid fraction of the gas-like cloud before compression [-]
+};
+
+struct ContactSpec {
+  StiffnessLaw law = StiffnessLaw::PressureScaled;
+  double k = 2e7;                         // [1/m] (k_i = 2·k·σ0·r_i²)
+  double youngModulus = 2e8;              // [Pa] (k_i = 2·E·r_i)
+  StiffnessCombination combination = StiffnessCombination::Series;
+  double shearRatio = 0.2;                // υ = k_t/k_n [-]
+  double frictionDeg = 15;                // μ [°]
+  bool rolling = true;
+  double alphaR = 3, etaR = 0.1;          // [-]
+  bool twisting = false;
+  double alphaTw = 1, etaTw = 0.1;        // [-]
+};
+
+struct ConsolidationSpec {
+  double sigma0 = 1e5;                    // [Pa] isotropic confining pressure (also enters k_i)
+  double e0 = 0.608;                      // target void ratio [-]
+  double initialFrictionDeg = 30;         // [°] friction while compressing
+  double frictionFactor = 0.7;            // tan μ multiplied by this per reduction ...
+  double frictionStepDeg = 0;             // [°] ... or, when > 0, μ lowered by this much
+  double minFrictionDeg = 0.5;            // [°] below this the next reduction goes to μ = 0
+  bool rollingDuringCompression = false;  // the calibrated rolling resistance while compressing
+  double pressureTolerance = 0.01;        // |p − σ0|/σ0 [-]
+  double unbalancedTolerance = 1e-3;      // unbalanced-force ratio [-]
+  double maxStrainPerStep = 1e-4;         // servo cap of |L_kk|·Δt [-]
+  std::int64_t maxSteps = 2'000'000;      // per servo stage
+};
+
+struct CyclicTestSpec {
+  std::vector<double> csa;                // single-amplitude axial strains [-] (0.002 = 0.2 %)
+  double frequency = 0.0083;              // [Hz]
+  TimeScaling timeScaling = TimeScaling::None;
+  double targetInertialNumber = 1e-3;     // [-], for timeScaling != None
+  std::int64_t maxCycles = 200;
+  std::int64_t cyclesAfterFirst = 3;      // cycles run after the first criterion is met
+  double deltaF = 0.05;                   // δ_f [-]
+  double pressureRatio = 0.05;            // p/p0 [-]
+  NuCriterion nuCriterion = NuCriterion::Degradation;
+  bool fractionalNu = true;               // N_U interpolated between cycles
+};
+
+struct NumericsSpec {
+  double density = 1e13;                  // ρ [kg/m³] (density scaling)
+  double damping = 0.2;                   // local non-viscous damping [-]
+  double timeStepFactor = 0.5;            // c [-]
+  double fixedTimeStep = 0;               // [s]; 0 = the critical-step estimate
+  double skinFactor = 0.3;                // Verlet skin / mean radius [-]
+  double inertialLimit = 1e-3;            // largest quasi-static inertial number [-]
+  InertialAction inertialAction = InertialAction::Warn;
+};
+
+struct OutputsSpec {
+  std::int64_t historyPerCycle = 0;       // (t, ε_zz, q, p) samples per cycle; 0 = none
+  bool packings = false;                  // the consolidated packing of every sample
+  bool fabric = false;                    // per-cycle coordination number and fabric anisotropy
+};
+
+struct CheckpointSpec {
+  double interval = 600;                  // [s] wall-clock time between DEM state checkpoints; 0 = off
+};
+
+struct CampaignSpec {
+  int schema = kCampaignSchemaVersion;
+  std::string name;
+  CampaignType type = CampaignType::Sweep;
+  std::uint64_t seed = 1;
+  std::string storePath;                  // resolved: --output, else campaign.output, else <name>.h5
+  std::string sourcePath;                 // the campaign file as named
+  std::string sourceText;                 // its verbatim text (stored in the store, compared on resume)
+
+  MaterialSpec material;
+  SamplingSpec sample;
+  ContactSpec contact;
+  ConsolidationSpec consolidation;
+  CyclicTestSpec test;
+  NumericsSpec numerics;
+  OutputsSpec outputs;
+  CheckpointSpec checkpoint;
+
+  std::size_t samples() const { return sample.cov.size() * static_cast<std::size_t>(sample.realizations); }
+  std::size_t tests() const { return samples() * test.csa.size(); }
+};
+
+struct LoadOptions {
+  std::string outputOverride;             // --output PATH (relative to the working directory)
+};
+
+/// Reads and validates a campaign file. Relative paths inside it are relative to its folder.
+CampaignSpec loadCampaign(const std::string& path, const LoadOptions& options = {});
+
+/// Validates campaign text already in memory, as if read from `path`.
+CampaignSpec parseCampaign(const std::string& path, std::string text, const LoadOptions& options = {});
+
+// Conversions to the engine's and the drivers' own types.
+
+/// The calibrated contact law of the cyclic test, σ0 from the consolidation.
+ContactParams contactParams(const CampaignSpec& spec);
+/// Engine settings as configured; the cyclic test's density may differ under time scaling.
+EngineSettings engineSettings(const CampaignSpec& spec);
+/// The target PSD (sizes in m).
+ParticleSizeDistribution targetPsd(const CampaignSpec& spec);
+/// The sample generator's spec: policy, N, cell, e0, cloud, drawing, fines size.
+SampleSpec sampleSpec(const CampaignSpec& spec);
+ConsolidationOptions consolidationOptions(const CampaignSpec& spec);
+/// One strain-controlled test at `csa` [-] with the configured frequency. Under time scaling the
+/// caller sets `frequency` (and the engine's density) from CampaignPlan; `historyEvery` (steps) from
+/// outputs.history_per_cycle and the time step, both known only once a sample exists.
+CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa);
+
+/// Every key path of schema 1 ("schema", "campaign.name", ...), in the order of README.md's table.
+std::vector<std::string> campaignKeyPaths();
+
+/// The folders searched for built-in materials (`material: {file: ottawa_f65}`), in order.
+std::vector<std::string> builtinMaterialDirs();
+
+// The YAML spellings of the values (core's own toString(CellPolicy) reads "fixed cell").
+const char* yamlName(CellPolicy p);
+const char* yamlName(SizeBasis b);
+const char* toString(CampaignType t);
+const char* toString(TimeScaling t);
+const char* toString(NuCriterion c);
+const char* toString(InertialAction a);
+const char* toString(StiffnessLaw l);
+const char* toString(StiffnessCombination c);
+
 }  // namespace sgf

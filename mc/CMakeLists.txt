@@ -14,3 +14,6 @@ target_link_libraries(sgf_mc PUBLIC sgf_io sgf_analysis sgf_core MPI::MPI_CXX CL
 add_executable(sgf-mc main.cc)
 target_link_libraries(sgf-mc PRIVATE sgf_mc)
 set_target_properties(sgf-mc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_sources(sgf_mc PRIVATE RealizationRun.cc verb_triaxial.cc)
+# The farm (issue 7): plan, MPI master/worker scheduling, progress, the status verb.
+target_sources(sgf_mc PRIVATE Plan.cc Farm.cc Progress.cc verb_status.cc)

@@ -15,6 +15,8 @@ using Action = std::function<int()>;
 Action addRunVerb(CLI::App& app);    // sgf-mc CAMPAIGN.yaml
 Action addCheckVerb(CLI::App& app);  // sgf-mc check CAMPAIGN.yaml
 Action addBenchVerb(CLI::App& app);  // sgf-mc bench dem ...
+Action addTriaxialVerb(CLI::App& app);  // sgf-mc triaxial CAMPAIGN.yaml
+Action addStatusVerb(CLI::App& app);    // sgf-mc status STORE
 
 /// The --version text: version, git revision and the versions of MPI, HDF5, Eigen, GSL and METIS.
 std::string versionText();

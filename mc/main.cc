@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   const sgf::cli::Action run = sgf::cli::addRunVerb(app);
   const sgf::cli::Action check = sgf::cli::addCheckVerb(app);
   const sgf::cli::Action bench = sgf::cli::addBenchVerb(app);
+  const sgf::cli::Action triaxial = sgf::cli::addTriaxialVerb(app);
+  const sgf::cli::Action status = sgf::cli::addStatusVerb(app);
 
   try {
     app.parse(argc, argv);
@@ -35,6 +37,8 @@ int main(int argc, char** argv) {
       const std::string name = sub->get_name();
       if (name == "check") return check();
       if (name == "bench") return bench();
+      if (name == "triaxial") return triaxial();
+      if (name == "status") return status();
     }
     return run();
   } catch (const sgf::Error& e) {

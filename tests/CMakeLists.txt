@@ -9,5 +9,7 @@ function(sgf_unit_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(analysis)
 add_subdirectory(bench)
 add_subdirectory(io)
+add_subdirectory(mc)

@@ -12,3 +12,5 @@ sgf_unit_test(test_io_run_mpi SOURCES test_run_mpi.cc LIBS sgf_io sgf_hdf5 LABEL
 target_compile_definitions(test_io_run_mpi PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SGF_MC_BINARY="$<TARGET_FILE:sgf-mc>" SGF_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_io_run_mpi sgf-mc)
+
+sgf_unit_test(test_io_vtk_export SOURCES test_vtk_export.cc LIBS sgf_io LABELS unit)

@@ -19,7 +19,7 @@ namespace sgf::test {
 namespace fs = std::filesystem;
 
 class TempDir {
-public:
+ public:
   TempDir() {
     const char* base = std::getenv("TMPDIR");
     std::string pattern = std::string(base && *base ? base : "/tmp") + "/sgf-io-XXXXXX";
@@ -44,7 +44,7 @@ public:
     return p.string();
   }
 
-private:
+ private:
   fs::path path_;
 };
 

@@ -16,9 +16,9 @@ using test::TempDir;
 
 struct BadCase {
   std::string name;
-  std::string campaign;                          // written to campaign.yaml unless empty
-  std::vector<std::string> expected;             // fragments of the stderr message, all required
-  std::map<std::string, std::string> files = {}; // further files to write first
+  std::string campaign;                           // written to campaign.yaml unless empty
+  std::vector<std::string> expected;              // fragments of the stderr message, all required
+  std::map<std::string, std::string> files = {};  // further files to write first
   std::function<void(const TempDir&)> setup = {};
   std::string args = "check campaign.yaml";
 };
@@ -36,186 +36,290 @@ std::vector<BadCase> cases() {
   std::vector<BadCase> c;
 
   // ---- unknown keys, with suggestions ---------------------------------------------------------------
-  c.push_back({"UnknownTopLevelKeyTypo", lines({"schema: 1", "", "contcat:", "  friction_deg: 20"}),
+  c.push_back({"UnknownTopLevelKeyTypo",
+               lines({"schema: 1", "", "contcat:", "  friction_deg: 20"}),
                {"campaign.yaml:3:1: contcat: unknown key 'contcat'", "accepted: one of schema, campaign, material",
                 "did you mean 'contact'?"}});
-  c.push_back({"UnknownKeyInSection", lines({"schema: 1", "contact:", "  frction_deg: 20"}),
+  c.push_back({"UnknownKeyInSection",
+               lines({"schema: 1", "contact:", "  frction_deg: 20"}),
                {"campaign.yaml:3:3: contact.frction_deg: unknown key 'frction_deg'", "friction_deg, rolling",
                 "did you mean 'friction_deg'?"}});
-  c.push_back({"KeyInTheWrongSection", lines({"schema: 1", "test:", "  csa_percent: [0.1]", "  friction_deg: 20"}),
+  c.push_back({"KeyInTheWrongSection",
+               lines({"schema: 1", "test:", "  csa_percent: [0.1]", "  friction_deg: 20"}),
                {"campaign.yaml:4:3: test.friction_deg: unknown key", "did you mean 'contact.friction_deg'?"}});
-  c.push_back({"KeyWithoutItsUnit", lines({"schema: 1", "consolidation: {sigma0: 100}"}),
+  c.push_back({"KeyWithoutItsUnit",
+               lines({"schema: 1", "consolidation: {sigma0: 100}"}),
                {"campaign.yaml:2:17: consolidation.sigma0: unknown key 'sigma0'", "did you mean 'sigma0_kPa'?"}});
-  c.push_back({"UnknownKeyInMaterialFile", lines({"schema: 1", "material: {file: sand.yaml}"}),
+  c.push_back({"UnknownKeyInMaterialFile",
+               lines({"schema: 1", "material: {file: sand.yaml}"}),
                {"sand.yaml:2:1: colour: unknown key 'colour'; accepted: one of name, psd, specific_gravity"},
                {{"sand.yaml", "psd: [[0.1, 0], [0.2, 100]]\ncolour: grey\n"}}});
 
   // ---- duplicate keys (yaml-cpp keeps them silently) --------------------------------------------------
-  c.push_back({"DuplicateTopLevelKey", lines({"schema: 1", "campaign: {name: a}", "schema: 1"}),
+  c.push_back({"DuplicateTopLevelKey",
+               lines({"schema: 1", "campaign: {name: a}", "schema: 1"}),
                {"campaign.yaml:3:1: schema: duplicate key (first at line 1, column 1)", "accepted: each key once"}});
-  c.push_back({"DuplicateNestedKey", lines({"schema: 1", "contact:", "  friction_deg: 20", "  friction_deg: 25"}),
+  c.push_back({"DuplicateNestedKey",
+               lines({"schema: 1", "contact:", "  friction_deg: 20", "  friction_deg: 25"}),
                {"campaign.yaml:4:3: contact.friction_deg: duplicate key (first at line 3, column 3)"}});
-  c.push_back({"DuplicateSection", lines({"schema: 1", "test: {max_cycles: 10}", "test: {max_cycles: 20}"}),
+  c.push_back({"DuplicateSection",
+               lines({"schema: 1", "test: {max_cycles: 10}", "test: {max_cycles: 20}"}),
                {"campaign.yaml:3:1: test: duplicate key (first at line 2, column 1)"}});
 
   // ---- wrong types -------------------------------------------------------------------------------------
-  c.push_back({"TextForANumber", lines({"schema: 1", "sample:", "  particles: many"}),
-               {"campaign.yaml:3:14: sample.particles: is 'many', not an integer",
-                "accepted: an integer in [10, 10000000]"}});
-  c.push_back({"QuotedNumber", lines({"schema: 1", "numerics:", "  damping: \"0.2\""}),
+  c.push_back(
+      {"TextForANumber",
+       lines({"schema: 1", "sample:", "  particles: many"}),
+       {"campaign.yaml:3:14: sample.particles: is 'many', not an integer", "accepted: an integer in [10, 5000000]"}});
+  c.push_back({"QuotedNumber",
+               lines({"schema: 1", "numerics:", "  damping: \"0.2\""}),
                {"campaign.yaml:3:12: numerics.damping: is the quoted text '0.2', not a number",
                 "accepted: a number in [0, 1)"}});
-  c.push_back({"ListForANumber", lines({"schema: 1", "test: {frequency_Hz: [1, 2]}"}),
-               {"campaign.yaml:2:22: test.frequency_Hz: is a list, not a number", "accepted: a number in (0, 1000000] Hz"}});
-  c.push_back({"SectionNotAMap", lines({"schema: 1", "contact: 5"}),
+  c.push_back(
+      {"ListForANumber",
+       lines({"schema: 1", "test: {frequency_Hz: [1, 2]}"}),
+       {"campaign.yaml:2:22: test.frequency_Hz: is a list, not a number", "accepted: a number in (0, 1000000] Hz"}});
+  c.push_back({"SectionNotAMap",
+               lines({"schema: 1", "contact: 5"}),
                {"campaign.yaml:2:10: contact: is '5', not a map", "accepted: a map of the keys law, k_per_m"}});
-  c.push_back({"YamlOneOneBoolean", lines({"schema: 1", "contact: {rolling: yes}"}),
+  c.push_back({"YamlOneOneBoolean",
+               lines({"schema: 1", "contact: {rolling: yes}"}),
                {"campaign.yaml:2:20: contact.rolling: is 'yes', not true or false", "accepted: true or false"}});
-  c.push_back({"MissingValue", lines({"schema: 1", "numerics:", "  damping:", "  skin_factor: 0.3"}),
+  c.push_back({"MissingValue",
+               lines({"schema: 1", "numerics:", "  damping:", "  skin_factor: 0.3"}),
                {"campaign.yaml:3:3: numerics.damping: has no value", "accepted: a number in [0, 1)"}});
-  c.push_back({"EnumTypo", lines({"schema: 1", "contact: {combination: harmonic}"}),
+  c.push_back({"EnumTypo",
+               lines({"schema: 1", "contact: {combination: harmonic}"}),
                {"campaign.yaml:2:24: contact.combination: 'harmonic' is not an accepted value",
                 "accepted: one of series or harmonic_mean", "did you mean 'harmonic_mean'?"}});
-  c.push_back({"TopLevelIsAList", lines({"- schema: 1"}),
+  c.push_back({"TopLevelIsAList",
+               lines({"- schema: 1"}),
                {"campaign.yaml:1:1: is a list, not a map", "accepted: a map of the keys schema, campaign"}});
 
   // ---- numbers out of range, non-finite, negative counts ------------------------------------------------
-  c.push_back({"OutOfRange", lines({"schema: 1", "numerics:", "  damping: 1.5"}),
+  c.push_back({"OutOfRange",
+               lines({"schema: 1", "numerics:", "  damping: 1.5"}),
                {"campaign.yaml:3:12: numerics.damping: 1.5 is out of range; accepted: a number in [0, 1)"}});
-  c.push_back({"FrictionOutOfRange", lines({"schema: 1", "contact: {friction_deg: 95}"}),
+  c.push_back({"FrictionOutOfRange",
+               lines({"schema: 1", "contact: {friction_deg: 95}"}),
                {"contact.friction_deg: 95 is out of range; accepted: a number in [0, 89] degrees"}});
-  c.push_back({"Infinity", lines({"schema: 1", "consolidation: {sigma0_kPa: .inf}"}),
+  c.push_back({"Infinity",
+               lines({"schema: 1", "consolidation: {sigma0_kPa: .inf}"}),
                {"campaign.yaml:2:29: consolidation.sigma0_kPa: '.inf' is not a finite number",
                 "accepted: a number in (0, 100000] kPa"}});
-  c.push_back({"NotANumber", lines({"schema: 1", "contact: {k_per_m: .nan}"}),
+  c.push_back({"NotANumber",
+               lines({"schema: 1", "contact: {k_per_m: .nan}"}),
                {"contact.k_per_m: '.nan' is not a finite number"}});
-  c.push_back({"Overflow", lines({"schema: 1", "numerics: {density_kg_m3: 1e400}"}),
+  c.push_back({"Overflow",
+               lines({"schema: 1", "numerics: {density_kg_m3: 1e400}"}),
                {"numerics.density_kg_m3: '1e400' is not a finite number"}});
-  c.push_back({"NegativeCount", lines({"schema: 1", "sample: {realizations: -3}"}),
+  c.push_back({"NegativeCount",
+               lines({"schema: 1", "sample: {realizations: -3}"}),
                {"campaign.yaml:2:24: sample.realizations: -3 is out of range; accepted: an integer in [1, 1000000]"}});
-  c.push_back({"FractionalCount", lines({"schema: 1", "sample: {particles: 3000.5}"}),
+  c.push_back({"FractionalCount",
+               lines({"schema: 1", "sample: {particles: 3000.5}"}),
                {"sample.particles: 3000.5 is not a whole number"}});
-  c.push_back({"NegativeSeed", lines({"schema: 1", "campaign: {seed: -1}"}),
+  c.push_back({"NegativeSeed",
+               lines({"schema: 1", "campaign: {seed: -1}"}),
                {"campaign.seed: is '-1', not a whole number written in decimal digits",
                 "accepted: an integer in [0, 18446744073709551615]"}});
-  c.push_back({"ZeroCycleCap", lines({"schema: 1", "test: {max_cycles: 0}"}),
+  c.push_back({"ZeroCycleCap",
+               lines({"schema: 1", "test: {max_cycles: 0}"}),
                {"test.max_cycles: 0 is out of range; accepted: an integer in [1, 100000] cycles"}});
 
   // ---- empty lists, COV lists -----------------------------------------------------------------------------
-  c.push_back({"EmptyCsaList", lines({"schema: 1", "test:", "  csa_percent: []"}),
+  c.push_back({"EmptyCsaList",
+               lines({"schema: 1", "test:", "  csa_percent: []"}),
                {"campaign.yaml:3:16: test.csa_percent: is an empty list",
                 "accepted: a list of distinct strain amplitudes, each a number in (0, 10] %"}});
   c.push_back({"EmptyCovList", lines({"schema: 1", "sample: {cov: []}"}), {"sample.cov: is an empty list"}});
-  c.push_back({"CsaOutOfRange", lines({"schema: 1", "test: {csa_percent: [0.1, -0.2]}"}),
+  c.push_back({"CsaOutOfRange",
+               lines({"schema: 1", "test: {csa_percent: [0.1, -0.2]}"}),
                {"campaign.yaml:2:27: test.csa_percent[1]: -0.2 is out of range"}});
-  c.push_back({"DuplicateCsa", lines({"schema: 1", "test: {csa_percent: [0.1, 0.2, 0.1]}"}),
+  c.push_back({"DuplicateCsa",
+               lines({"schema: 1", "test: {csa_percent: [0.1, 0.2, 0.1]}"}),
                {"test.csa_percent[2]: repeats csa_percent[0]"}});
-  c.push_back({"DuplicateCov", lines({"schema: 1", "sample: {cov: [0.05, 0, 0.05]}"}),
+  c.push_back({"DuplicateCov",
+               lines({"schema: 1", "sample: {cov: [0.05, 0, 0.05]}"}),
                {"sample.cov[2]: repeats cov[0]", "accepted: distinct COV levels"}});
-  c.push_back({"PerSieveCovWrongLength",
-               lines({"schema: 1", "material: {psd: [[0.1, 0], [0.2, 50], [0.3, 100]]}", "sample:", "  cov: [[0.1, 0.1]]"}),
-               {"campaign.yaml:4:9: sample.cov[0]: has 2 per-sieve values for a PSD of 3 sieves"}});
-  c.push_back({"CovAboveOne", lines({"schema: 1", "sample: {cov: [1.5]}"}),
+  c.push_back(
+      {"PerSieveCovWrongLength",
+       lines({"schema: 1", "material: {psd: [[0.1, 0], [0.2, 50], [0.3, 100]]}", "sample:", "  cov: [[0.1, 0.1]]"}),
+       {"campaign.yaml:4:9: sample.cov[0]: has 2 per-sieve values for a PSD of 3 sieves"}});
+  c.push_back({"CovAboveOne",
+               lines({"schema: 1", "sample: {cov: [1.5]}"}),
                {"sample.cov[0]: 1.5 is out of range; accepted: a number in [0, 1]"}});
 
   // ---- PSD tables ---------------------------------------------------------------------------------------
-  c.push_back({"PsdSizesNotIncreasing", kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.30, 50]", "    - [0.20, 100]", "schema: 1"}),
-               {"campaign.yaml:5:8: material.psd[2][0]: sieve size 0.20 mm is not larger than the previous row's 0.3 mm",
-                "accepted: sieve sizes strictly increasing"}});
-  c.push_back({"PsdPercentDecreasing", kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.20, 60]", "    - [0.30, 40]", "    - [0.40, 100]", "schema: 1"}),
+  c.push_back(
+      {"PsdSizesNotIncreasing",
+       kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.30, 50]", "    - [0.20, 100]", "schema: 1"}),
+       {"campaign.yaml:5:8: material.psd[2][0]: sieve size 0.20 mm is not larger than the previous row's 0.3 mm",
+        "accepted: sieve sizes strictly increasing"}});
+  c.push_back({"PsdPercentDecreasing",
+               kOttawaFirstRows +
+                   lines({"    - [0.10, 0]", "    - [0.20, 60]", "    - [0.30, 40]", "    - [0.40, 100]", "schema: 1"}),
                {"campaign.yaml:5:14: material.psd[2][1]: percent finer 40 is below the previous row's 60",
                 "accepted: percent finer non-decreasing"}});
-  c.push_back({"PsdPercentAbove100", kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.20, 120]", "schema: 1"}),
+  c.push_back({"PsdPercentAbove100",
+               kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.20, 120]", "schema: 1"}),
                {"campaign.yaml:4:14: material.psd[1][1]: 120 is out of range; accepted: a number in [0, 100] %"}});
-  c.push_back({"PsdNegativePercent", kOttawaFirstRows + lines({"    - [0.10, -5]", "    - [0.20, 100]", "schema: 1"}),
+  c.push_back({"PsdNegativePercent",
+               kOttawaFirstRows + lines({"    - [0.10, -5]", "    - [0.20, 100]", "schema: 1"}),
                {"material.psd[0][1]: -5 is out of range; accepted: a number in [0, 100] %"}});
-  c.push_back({"PsdLastNot100", kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.20, 99.8]", "schema: 1"}),
+  c.push_back({"PsdLastNot100",
+               kOttawaFirstRows + lines({"    - [0.10, 0]", "    - [0.20, 99.8]", "schema: 1"}),
                {"campaign.yaml:4:14: material.psd[1][1]: the coarsest sieve has 99.8 % finer",
                 "accepted: 100 at the last (coarsest) sieve"}});
-  c.push_back({"PsdRowNotAPair", lines({"schema: 1", "material: {psd: [[0.1, 0], [0.2], [0.3, 100]]}"}),
+  c.push_back({"PsdRowNotAPair",
+               lines({"schema: 1", "material: {psd: [[0.1, 0], [0.2], [0.3, 100]]}"}),
                {"material.psd[1]: is a list, not a [size_mm, percent_finer] pair"}});
-  c.push_back({"PsdSingleRow", lines({"schema: 1", "material: {psd: [[0.1, 100]]}"}),
-               {"material.psd: has only one row"}});
-  c.push_back({"PsdInMaterialFileBad", lines({"schema: 1", "material: {file: sand.yaml}"}),
+  c.push_back(
+      {"PsdSingleRow", lines({"schema: 1", "material: {psd: [[0.1, 100]]}"}), {"material.psd: has only one row"}});
+  c.push_back({"PsdInMaterialFileBad",
+               lines({"schema: 1", "material: {file: sand.yaml}"}),
                {"sand.yaml:4:11: psd[2][1]: percent finer 30 is below the previous row's 50"},
                {{"sand.yaml", "psd:\n  - [0.1, 0]\n  - [0.2, 50]\n  - [0.3, 30]\n  - [0.4, 100]\n"}}});
-  c.push_back({"FileAndInlinePsd", lines({"schema: 1", "material:", "  file: ottawa_f65", "  psd: [[0.1, 0], [0.2, 100]]"}),
+  c.push_back({"FileAndInlinePsd",
+               lines({"schema: 1", "material:", "  file: ottawa_f65", "  psd: [[0.1, 0], [0.2, 100]]"}),
                {"campaign.yaml:4:8: material.psd: is given together with 'file'"}});
-  c.push_back({"MaterialWithoutPsdOrFile", lines({"schema: 1", "material: {name: sand}"}),
+  c.push_back({"MaterialWithoutPsdOrFile",
+               lines({"schema: 1", "material: {name: sand}"}),
                {"material: has neither 'file' nor 'psd'"}});
 
   // ---- files -----------------------------------------------------------------------------------------------
-  c.push_back({"MissingMaterialFile", lines({"schema: 1", "material:", "  file: sands/nope.yaml"}),
+  c.push_back({"MissingMaterialFile",
+               lines({"schema: 1", "material:", "  file: sands/nope.yaml"}),
                {"campaign.yaml:3:9: material.file: 'sands/nope.yaml' does not exist", "sands/nope.yaml",
                 "accepted: a YAML file relative to the campaign's folder"}});
-  c.push_back({"UnknownBuiltinMaterial", lines({"schema: 1", "material: {file: ottawa_f56}"}),
+  c.push_back({"UnknownBuiltinMaterial",
+               lines({"schema: 1", "material: {file: ottawa_f56}"}),
                {"material.file: 'ottawa_f56' is not a built-in material", "did you mean 'ottawa_f65'?"}});
-  c.push_back({"BinaryMaterialFile", lines({"schema: 1", "material: {file: sand.yaml}"}),
+  c.push_back({"BinaryMaterialFile",
+               lines({"schema: 1", "material: {file: sand.yaml}"}),
                {"sand.yaml: binary file (a NUL byte at line 1, column 4)"},
                {{"sand.yaml", std::string("psd\0\0", 5)}}});
-  c.push_back({"MissingCampaignFile", "", {"nothere.yaml: cannot open the campaign file: No such file or directory"},
-               {}, {}, "check nothere.yaml"});
-  c.push_back({"CampaignIsADirectory", "", {"adir: is a directory, not a campaign file"}, {},
-               [](const TempDir& d) { std::filesystem::create_directory(d.path() / "adir"); }, "check adir"});
-  c.push_back({"CampaignIsAFifo", "", {"fifo.yaml: is not a regular file"}, {},
-               [](const TempDir& d) { ::mkfifo(d.file("fifo.yaml").c_str(), 0600); }, "check fifo.yaml"});
-  c.push_back({"BinaryCampaign", "", {"bin.yaml: binary file (a NUL byte at line 2, column 3)", "accepted: a readable UTF-8"},
-               {{"bin.yaml", std::string("schema: 1\nab\0cd\n", 16)}}, {}, "check bin.yaml"});
-  c.push_back({"NotUtf8", "", {"latin1.yaml: not UTF-8 text (an invalid byte at line 2, column 14)"},
-               {{"latin1.yaml", "schema: 1\n# Tombari & M\xe4ksimov\n"}}, {}, "check latin1.yaml"});
-  c.push_back({"HugeFile", "", {"huge.yaml: the campaign file is 2097152 bytes, larger than 1 MiB"}, {},
+  c.push_back({"MissingCampaignFile",
+               "",
+               {"nothere.yaml: cannot open the campaign file: No such file or directory"},
+               {},
+               {},
+               "check nothere.yaml"});
+  c.push_back({"CampaignIsADirectory",
+               "",
+               {"adir: is a directory, not a campaign file"},
+               {},
+               [](const TempDir& d) { std::filesystem::create_directory(d.path() / "adir"); },
+               "check adir"});
+  c.push_back({"CampaignIsAFifo",
+               "",
+               {"fifo.yaml: is not a regular file"},
+               {},
+               [](const TempDir& d) { ::mkfifo(d.file("fifo.yaml").c_str(), 0600); },
+               "check fifo.yaml"});
+  c.push_back({"BinaryCampaign",
+               "",
+               {"bin.yaml: binary file (a NUL byte at line 2, column 3)", "accepted: a readable UTF-8"},
+               {{"bin.yaml", std::string("schema: 1\nab\0cd\n", 16)}},
+               {},
+               "check bin.yaml"});
+  c.push_back({"NotUtf8",
+               "",
+               {"latin1.yaml: not UTF-8 text (an invalid byte at line 2, column 14)"},
+               {{"latin1.yaml", "schema: 1\n# Tombari & M\xe4ksimov\n"}},
+               {},
+               "check latin1.yaml"});
+  c.push_back({"HugeFile",
+               "",
+               {"huge.yaml: the campaign file is 2097152 bytes, larger than 1 MiB"},
+               {},
                [](const TempDir& d) { d.write("huge.yaml", "schema: 1\n" + std::string(2 * 1024 * 1024 - 10, '#')); },
                "check huge.yaml"});
   c.push_back({"EmptyFile", "# nothing but a comment\n", {"campaign.yaml:1:1: the campaign file is empty"}});
-  c.push_back({"YamlSyntaxError", lines({"schema: 1", "test: {csa_percent: [0.1, 0.2}"}),
+  c.push_back({"YamlSyntaxError",
+               lines({"schema: 1", "test: {csa_percent: [0.1, 0.2}"}),
                {"campaign.yaml:2:", "YAML syntax error"}});
-  c.push_back({"TwoDocuments", lines({"schema: 1", "---", "schema: 1"}),
+  c.push_back({"TwoDocuments",
+               lines({"schema: 1", "---", "schema: 1"}),
                {"campaign.yaml:3:1: a second YAML document (after '---')"}});
-  c.push_back({"DeepNesting", "schema: 1\nx: " + std::string(5000, '[') + "\n",
+  c.push_back({"DeepNesting",
+               "schema: 1\nx: " + std::string(5000, '[') + "\n",
                {"campaign.yaml:", "accepted: a campaign-sized document"}});
 
   // ---- schema version, campaign section -----------------------------------------------------------------------
-  c.push_back({"MissingSchema", lines({"campaign: {name: c}"}),
+  c.push_back({"MissingSchema",
+               lines({"campaign: {name: c}"}),
                {"campaign.yaml:1:1: schema: is missing; accepted: schema: 1"}});
-  c.push_back({"FutureSchema", lines({"schema: 2"}),
+  c.push_back({"FutureSchema",
+               lines({"schema: 2"}),
                {"campaign.yaml:1:9: schema: version 2 is not supported by this sgf-mc; accepted: 1"}});
-  c.push_back({"CampaignTypeNotBuilt", lines({"schema: 1", "campaign: {type: morris}"}),
+  c.push_back({"CampaignTypeNotBuilt",
+               lines({"schema: 1", "campaign: {type: morris}"}),
                {"campaign.type: 'morris' is not available yet", "accepted: sweep"}});
-  c.push_back({"BadCampaignName", lines({"schema: 1", "campaign: {name: my campaign}"}),
+  c.push_back({"BadCampaignName",
+               lines({"schema: 1", "campaign: {name: my campaign}"}),
                {"campaign.name: 'my campaign' is not a valid campaign name", "accepted: 1 to 64 letters"}});
-  c.push_back({"OutputFolderMissing", lines({"schema: 1", "campaign: {output: no/such/dir/s.h5}"}),
+  c.push_back({"OutputFolderMissing",
+               lines({"schema: 1", "campaign: {output: no/such/dir/s.h5}"}),
                {"campaign.yaml:2:20: campaign.output: the store's folder 'no/such/dir' does not exist"}});
-  c.push_back({"OverrideFolderMissing", lines({"schema: 1"}), {"--output: the store's folder 'nodir' does not exist"},
-               {}, {}, "check campaign.yaml --output nodir/x.h5"});
+  c.push_back({"OverrideFolderMissing",
+               lines({"schema: 1"}),
+               {"--output: the store's folder 'nodir' does not exist"},
+               {},
+               {},
+               "check campaign.yaml --output nodir/x.h5"});
 
   // ---- cross-checks --------------------------------------------------------------------------------------------
-  c.push_back({"TargetAboveInertialLimit", lines({"schema: 1", "test: {time_scaling: frequency, target_inertial_number: 0.01}"}),
+  c.push_back({"TargetAboveInertialLimit",
+               lines({"schema: 1", "test: {time_scaling: frequency, target_inertial_number: 0.01}"}),
                {"test.target_inertial_number: 0.01 is above numerics.inertial_limit 0.001"}});
-  c.push_back({"CloudDenserThanTarget", lines({"schema: 1", "sample: {cloud_solid_fraction: 0.6}", "consolidation: {e0: 0.7}"}),
+  c.push_back({"CloudDenserThanTarget",
+               lines({"schema: 1", "sample: {cloud_solid_fraction: 0.6}", "consolidation: {e0: 0.7}"}),
                {"sample.cloud_solid_fraction: 0.6 is not below the target solid fraction 1/(1 + e0) = 0.5882"}});
-  c.push_back({"EMinAboveEMax", lines({"schema: 1", "material: {psd: [[0.1, 0], [0.2, 100]], e_max: 0.5, e_min: 0.7}"}),
+  c.push_back({"EMinAboveEMax",
+               lines({"schema: 1", "material: {psd: [[0.1, 0], [0.2, 100]], e_max: 0.5, e_min: 0.7}"}),
                {"material.e_min: 0.7 is not below e_max 0.5"}});
 
   // ---- existing stores ------------------------------------------------------------------------------------------
-  c.push_back({"StoreIsNotHdf5", lines({"schema: 1"}), {"campaign.h5: exists and is not an HDF5 file",
-                                                         "no store of campaign campaign.yaml"},
+  c.push_back({"StoreIsNotHdf5",
+               lines({"schema: 1"}),
+               {"campaign.h5: exists and is not an HDF5 file", "no store of campaign campaign.yaml"},
                {{"campaign.h5", "not a store\n"}}});
-  c.push_back({"StoreOfADifferentCampaign", lines({"schema: 1"}),
-               {"other.h5: the store of a different campaign", "differs from the text of campaign.yaml"}, {},
+  c.push_back({"StoreOfADifferentCampaign",
+               lines({"schema: 1"}),
+               {"other.h5: the store of a different campaign", "differs from the text of campaign.yaml"},
+               {},
                [](const TempDir& d) {
                  const std::string text = "schema: 1\n# another campaign\n";
                  test::writeStore(d.file("other.h5"), &text);
                },
                "check campaign.yaml --output other.h5"});
-  c.push_back({"StoreWithoutCampaignText", lines({"schema: 1"}),
-               {"campaign.h5: an HDF5 file without a string attribute 'campaign_yaml'"}, {},
+  c.push_back({"StoreWithoutCampaignText",
+               lines({"schema: 1"}),
+               {"campaign.h5: an HDF5 file without a string attribute 'campaign_yaml'"},
+               {},
                [](const TempDir& d) { test::writeStore(d.file("campaign.h5"), nullptr); }});
-  c.push_back({"StoreIsADirectory", lines({"schema: 1"}), {"campaign.h5: the store path of campaign campaign.yaml is a directory"},
-               {}, [](const TempDir& d) { std::filesystem::create_directory(d.path() / "campaign.h5"); }});
+  c.push_back({"StoreIsADirectory",
+               lines({"schema: 1"}),
+               {"campaign.h5: the store path of campaign campaign.yaml is a directory"},
+               {},
+               [](const TempDir& d) { std::filesystem::create_directory(d.path() / "campaign.h5"); }});
+
+  // ---- messages stay one line and bounded, whatever the input --------------------------------------------------
+  c.push_back({"MultiLineTextInAMessage",
+               lines({"schema: 1", "campaign: {name: \"two\\nlines\"}"}),
+               {"campaign.yaml:2:18: campaign.name: 'two\\nlines' is not a valid campaign name"}});
+  c.push_back({"HugeUnknownKey",
+               "schema: 1\n? " + std::string(100000, 'k') + "\n: 1\n",  // an explicit key: YAML caps implicit ones
+               {"campaign.yaml:2:3: kkkk", "...: unknown key 'kkkk", "accepted: one of schema"}});
 
   // ---- the run verb validates the same way ---------------------------------------------------------------------
-  c.push_back({"RunVerbUnknownKey", lines({"schema: 1", "numerics: {dampng: 0.1}"}),
-               {"campaign.yaml:2:12: numerics.dampng: unknown key", "did you mean 'damping'?"}, {}, {}, "campaign.yaml"});
+  c.push_back({"RunVerbUnknownKey",
+               lines({"schema: 1", "numerics: {dampng: 0.1}"}),
+               {"campaign.yaml:2:12: numerics.dampng: unknown key", "did you mean 'damping'?"},
+               {},
+               {},
+               "campaign.yaml"});
   c.push_back({"RunVerbMissingFile", "", {"gone.yaml: cannot open the campaign file"}, {}, {}, "gone.yaml"});
   return c;
 }
@@ -241,6 +345,7 @@ TEST_P(BadInput, ExitsWithCodeTwoAndChangesNothing) {
   // One line, prefixed with the program's name.
   EXPECT_EQ(r.err.rfind("sgf-mc: ", 0), 0u) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_LT(r.err.size(), 1000u);
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(test::snapshot(dir.path()), before) << "the folder changed";
 }
@@ -274,8 +379,9 @@ TEST(BadInputUsage, UnreadableFileNamesThePath) {
 // campaign without touching it, and writes nothing.
 TEST(GoodInput, CheckPrintsThePlanAndWritesNothing) {
   TempDir dir;
-  dir.write("campaign.yaml", "schema: 1\ncampaign: {name: demo, seed: 7}\nsample: {cov: [0, 0.1], realizations: 4}\n"
-                             "test: {csa_percent: [0.1, 0.2, 0.4]}\n");
+  dir.write("campaign.yaml",
+            "schema: 1\ncampaign: {name: demo, seed: 7}\nsample: {cov: [0, 0.1], realizations: 4}\n"
+            "test: {csa_percent: [0.1, 0.2, 0.4]}\n");
   const auto before = test::snapshot(dir.path());
   const test::RunResult r = test::run(dir.path(), "check campaign.yaml");
   EXPECT_EQ(r.code, 0) << r.err;
@@ -303,17 +409,6 @@ TEST(GoodInput, ExistingStoreOfTheSameCampaignIsReadOnly) {
   const test::RunResult r = test::run(dir.path(), "check campaign.yaml");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("same.h5 (exists, same campaign: a run resumes it)"), std::string::npos) << r.out;
-  EXPECT_EQ(test::snapshot(dir.path()), before);
-}
-
-TEST(GoodInput, RunVerbPrintsThePlanAndRunsNothing) {
-  TempDir dir;
-  dir.write("campaign.yaml", "schema: 1\ncampaign: {name: r}\n");
-  const auto before = test::snapshot(dir.path());
-  const test::RunResult r = test::run(dir.path(), "campaign.yaml");
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("campaign r (sweep, schema 1)"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("the farm (issue 7) is not built yet"), std::string::npos) << r.err;
   EXPECT_EQ(test::snapshot(dir.path()), before);
 }
 

@@ -52,7 +52,7 @@ TEST(Campaign, MinimalFileTakesEveryDefault) {
   EXPECT_EQ(s.sample.particles, 3000);
   EXPECT_EQ(s.sample.cellPolicy, CellPolicy::Particles);
   EXPECT_DOUBLE_EQ(s.sample.cellSize, 4e-3);
-  EXPECT_EQ(s.sample.drawing, SizeDrawing::Mass);
+  EXPECT_EQ(s.sample.drawing, SizeBasis::Mass);
   EXPECT_DOUBLE_EQ(s.sample.dFines, 0.075e-3);
 
   EXPECT_EQ(s.contact.law, StiffnessLaw::PressureScaled);
@@ -67,6 +67,8 @@ TEST(Campaign, MinimalFileTakesEveryDefault) {
   EXPECT_DOUBLE_EQ(s.consolidation.sigma0, 1e5);
   EXPECT_DOUBLE_EQ(s.consolidation.e0, 0.608);
   EXPECT_DOUBLE_EQ(s.consolidation.initialFrictionDeg, 30);
+  EXPECT_DOUBLE_EQ(s.consolidation.frictionFactor, 0.7);
+  EXPECT_DOUBLE_EQ(s.consolidation.frictionStepDeg, 0);
   EXPECT_DOUBLE_EQ(s.consolidation.pressureTolerance, 0.01);
   EXPECT_DOUBLE_EQ(s.consolidation.unbalancedTolerance, 1e-3);
 
@@ -108,6 +110,40 @@ TEST(Campaign, DefaultsEqualTheEngineDefaults) {
   EXPECT_EQ(mine.twisting, engine.twisting);
   EXPECT_EQ(mine.alphaTw, engine.alphaTw);
   EXPECT_EQ(mine.etaTw, engine.etaTw);
+  const ConsolidationOptions coreConsolidation, consolidation = consolidationOptions(s);
+  EXPECT_EQ(consolidation.sigma0, coreConsolidation.sigma0);
+  EXPECT_EQ(consolidation.targetVoidRatio, coreConsolidation.targetVoidRatio);
+  EXPECT_EQ(consolidation.initialFrictionDeg, coreConsolidation.initialFrictionDeg);
+  EXPECT_EQ(consolidation.frictionFactor, coreConsolidation.frictionFactor);
+  EXPECT_EQ(consolidation.frictionStepDeg, coreConsolidation.frictionStepDeg);
+  EXPECT_EQ(consolidation.minFrictionDeg, coreConsolidation.minFrictionDeg);
+  EXPECT_EQ(consolidation.rollingDuringCompression, coreConsolidation.rollingDuringCompression);
+  EXPECT_EQ(consolidation.pressureTolerance, coreConsolidation.pressureTolerance);
+  EXPECT_EQ(consolidation.unbalancedTolerance, coreConsolidation.unbalancedTolerance);
+  EXPECT_EQ(consolidation.maxStrainPerStep, coreConsolidation.maxStrainPerStep);
+  EXPECT_EQ(consolidation.maxStepsPerStage, coreConsolidation.maxStepsPerStage);
+  const SampleSpec coreSample, sample = sampleSpec(s);
+  EXPECT_EQ(sample.policy, coreSample.policy);
+  EXPECT_EQ(sample.particleCount, coreSample.particleCount);
+  EXPECT_EQ(sample.cellEdge, coreSample.cellEdge);
+  EXPECT_EQ(sample.voidRatio, coreSample.voidRatio);
+  EXPECT_EQ(sample.cloudSolidFraction, coreSample.cloudSolidFraction);
+  EXPECT_EQ(sample.drawBy, coreSample.drawBy);
+  EXPECT_EQ(sample.finesSize, coreSample.finesSize);
+  const CyclicTestOptions coreTest, test = cyclicTestOptions(s, 0.002);
+  EXPECT_EQ(test.control, CyclicControl::Strain);
+  EXPECT_EQ(test.csa, coreTest.csa);
+  EXPECT_EQ(test.frequency, coreTest.frequency);
+  EXPECT_EQ(test.sigma0, coreTest.sigma0);
+  EXPECT_EQ(test.deltaFailure, coreTest.deltaFailure);
+  EXPECT_EQ(test.pressureRatio, coreTest.pressureRatio);
+  EXPECT_EQ(test.cyclesAfterFirst, coreTest.cyclesAfterFirst);
+  EXPECT_EQ(test.cycleCap, coreTest.cycleCap);
+  EXPECT_EQ(test.inertialLimit, coreTest.inertialLimit);
+  EXPECT_EQ(test.refuseAboveInertialLimit, coreTest.refuseAboveInertialLimit);
+  const ParticleSizeDistribution psd = targetPsd(s);
+  EXPECT_EQ(psd.sieveCount(), 20u);
+  EXPECT_NEAR(psd.d50(), 0.199e-3, 0.001e-3);  // the reference file's derived D50
   const EngineSettings defaults, settings = engineSettings(s);
   EXPECT_EQ(settings.density, 1e13);
   EXPECT_EQ(settings.damping, defaults.damping);
@@ -135,6 +171,9 @@ contact:
 consolidation:
   sigma0_kPa: 200
   e0: 0.604
+  friction_step_deg: 2
+  rolling_during_compression: true
+  max_steps: 1e5
 numerics:
   density_kg_m3: 2.0e12
   damping: 0.1
@@ -169,6 +208,19 @@ sample:
   EXPECT_DOUBLE_EQ(e.fixedTimeStep, 1e-3);
   EXPECT_DOUBLE_EQ(e.skinFactor, 0.5);
   EXPECT_DOUBLE_EQ(s.consolidation.e0, 0.604);
+  const ConsolidationOptions c = consolidationOptions(s);
+  EXPECT_DOUBLE_EQ(c.sigma0, 2e5);
+  EXPECT_DOUBLE_EQ(c.frictionStepDeg, 2);
+  EXPECT_TRUE(c.rollingDuringCompression);
+  EXPECT_EQ(c.maxStepsPerStage, 100000u);
+  const CyclicTestOptions t = cyclicTestOptions(s, s.test.csa[1]);
+  EXPECT_DOUBLE_EQ(t.csa, 0.001);
+  EXPECT_DOUBLE_EQ(t.frequency, 0.1);
+  EXPECT_DOUBLE_EQ(t.sigma0, 2e5);
+  const SampleSpec g = sampleSpec(s);
+  EXPECT_DOUBLE_EQ(g.cellEdge, 2.5e-3);
+  EXPECT_DOUBLE_EQ(g.voidRatio, 0.604);
+  EXPECT_DOUBLE_EQ(g.finesSize, 1e-4);
   EXPECT_EQ(s.test.csa, (std::vector<double>{0.0005, 0.001}));
   EXPECT_DOUBLE_EQ(s.sample.cellSize, 2.5e-3);
   EXPECT_DOUBLE_EQ(s.sample.dFines, 1e-4);
@@ -200,8 +252,9 @@ sample:
 TEST(Campaign, PathsAreRelativeToTheCampaignFolder) {
   TempDir dir;
   dir.write("jobs/sands/mine.yaml", "name: my sand\npsd:\n  - [0.1, 0]\n  - [0.3, 100]\nspecific_gravity: 2.7\n");
-  const std::string path = dir.write("jobs/c.yaml", "schema: 1\nmaterial: {file: sands/mine.yaml}\n"
-                                                     "campaign: {name: c1, output: out/store.h5}\n");
+  const std::string path = dir.write("jobs/c.yaml",
+                                     "schema: 1\nmaterial: {file: sands/mine.yaml}\n"
+                                     "campaign: {name: c1, output: out/store.h5}\n");
   std::filesystem::create_directories(dir.path() / "jobs/out");
   const CampaignSpec s = loadCampaign(path);
   EXPECT_EQ(s.material.name, "my sand");
@@ -289,7 +342,7 @@ TEST(CampaignPlan, CellPolicies) {
       load(dir, "schema: 1\nsample: {cell_policy: fixed_cell_and_count, cell_size_mm: 4, particles: 3000}\n");
   const CampaignPlan pb = planCampaign(both);
   EXPECT_EQ(pb.particles, 3000);
-  EXPECT_GT(pb.sizeScale, 1.2);  // fewer, larger grains fill the same cell
+  EXPECT_GT(pb.sizeScale, 1.2);                                     // fewer, larger grains fill the same cell
   EXPECT_NEAR(pb.sizeScale, std::cbrt(pf.particles / 3000), 1e-4);  // N was rounded
 }
 

@@ -1,5 +1,5 @@
-// The run verb under mpirun at a fixed rank count (2): the plan is printed once, by rank 0, and bad
-// input ends every rank with code 2 instead of leaving one waiting.
+// The run verb under mpirun at a fixed rank count (2): bad input ends every rank with code 2, one
+// message, instead of leaving one rank waiting. (Running campaigns is the farm's to test.)
 #include <gtest/gtest.h>
 
 #include "IoTestSupport.h"
@@ -15,17 +15,6 @@ std::size_t occurrences(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
-}
-
-TEST(RunVerbMpi, QuickExamplePrintsThePlanOnce) {
-  test::TempDir dir;
-  const test::RunResult r = test::run(dir.path(), test::quote(SGF_SOURCE_DIR "/jobs/examples/quick.yaml"), mpirun());
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(occurrences(r.out, "campaign quick (sweep, schema 1)"), 1u) << r.out;
-  EXPECT_NE(r.out.find("12 tests"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("on 2 ranks"), std::string::npos) << r.out;
-  EXPECT_EQ(occurrences(r.err, "the farm (issue 7) is not built yet"), 1u) << r.err;
-  EXPECT_TRUE(test::snapshot(dir.path()).empty());
 }
 
 TEST(RunVerbMpi, BadInputEndsEveryRankWithCodeTwo) {

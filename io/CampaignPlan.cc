@@ -1,0 +1,358 @@
+#include "CampaignPlan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "CundallStrack.h"
+#include "RandomStream.h"
+#include "YamlSchema.h"
+
+namespace sgf {
+
+namespace {
+
+// Mean grain volume of the target PSD. Each sieve interval is represented by its geometric-mean
+// diameter (the mass below the finest sieve by the finest size): by mass, a bin's number of grains is
+// its mass over its grain volume; by number, the percents are number fractions directly.
+double meanGrainVolume(const MaterialSpec& m, SizeBasis drawing) {
+  double mass = 0, count = 0, volume = 0;
+  for (std::size_t i = 0; i < m.sieveSize.size(); ++i) {
+    const double share = i == 0 ? m.percentFiner[0] : m.percentFiner[i] - m.percentFiner[i - 1];
+    if (share <= 0) continue;
+    const double d = i == 0 ? m.sieveSize[0] : std::sqrt(m.sieveSize[i - 1] * m.sieveSize[i]);
+    const double v = M_PI / 6 * d * d * d;
+    mass += share;
+    count += share / v;
+    volume += share * v;
+  }
+  return drawing == SizeBasis::Mass ? mass / count : volume / mass;
+}
+
+// "%g" with the exponent written short: 2e7, 1.4e-3.
+std::string num(double x, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  std::string s = buf;
+  if (const std::size_t e = s.find('e'); e != std::string::npos) {
+    std::string exponent = s.substr(e + 1);
+    const bool negative = exponent[0] == '-';
+    exponent.erase(0, exponent.find_first_not_of("+-0"));
+    s = s.substr(0, e) + "e" + (negative ? "-" : "") + exponent;
+  }
+  return s;
+}
+
+// Whole counts below a million in full, with thousands separators; larger ones short.
+std::string count(double x) {
+  if (x >= 1e6) return num(x, 2);
+  const std::string digits = std::to_string(std::llround(x));
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+std::string duration(double seconds) {
+  if (seconds < 120) return num(seconds, 2) + " s";
+  if (seconds < 7200) return num(seconds / 60, 2) + " min";
+  if (seconds < 2 * 86400) return num(seconds / 3600, 2) + " h";
+  return num(seconds / 86400, 2) + " days";
+}
+
+std::string percentList(const std::vector<double>& csa) {
+  std::vector<std::string> parts;
+  for (double c : csa) parts.push_back(yaml::formatNumber(std::round(c * 1e2 * 1e9) / 1e9));
+  return yaml::joinChoices(parts, ", ") + " %";
+}
+
+std::string plural(std::size_t n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+std::string covText(const CovLevel& c) {
+  return c.perSieve.empty() ? yaml::formatNumber(c.value) : "per sieve (mean " + num(c.value) + ")";
+}
+
+}  // namespace
+
+CampaignPlan planCampaign(const CampaignSpec& spec) {
+  CampaignPlan plan;
+  plan.covLevels = spec.sample.cov.size();
+  plan.realizations = static_cast<std::size_t>(spec.sample.realizations);
+  plan.samples = spec.samples();
+  plan.csaCount = spec.test.csa.size();
+  plan.tests = spec.tests();
+
+  const SamplingSpec& s = spec.sample;
+  const double e0 = spec.consolidation.e0;
+  plan.meanParticleVolume = meanGrainVolume(spec.material, s.drawing);
+  const double cellSolid = s.cellSize * s.cellSize * s.cellSize / (1 + e0);
+  plan.particles = static_cast<double>(s.particles);
+  if (s.cellPolicy == CellPolicy::FixedCell) {
+    plan.particles = std::round(cellSolid / plan.meanParticleVolume);
+    plan.particlesEstimated = true;
+  } else if (s.cellPolicy == CellPolicy::FixedCellAndCount) {
+    plan.sizeScale = std::cbrt(cellSolid / (plan.particles * plan.meanParticleVolume));
+  }
+  plan.minRadius = plan.sizeScale * spec.material.sieveSize.front() / 2;
+  plan.d50 = plan.sizeScale * targetPsd(spec).d50();
+
+  // Time scaling picks f (or ρ) so that the largest CSA reaches the target inertial number; every test
+  // then shares one loading, as in the paper's constant-frequency tests.
+  const CyclicTestSpec& t = spec.test;
+  const double sigma0 = spec.consolidation.sigma0;
+  const double csaMax = *std::max_element(t.csa.begin(), t.csa.end());
+  plan.frequency = t.frequency;
+  plan.testDensity = spec.numerics.density;
+  if (t.timeScaling == TimeScaling::Frequency)
+    plan.frequency = t.targetInertialNumber / (2 * M_PI * csaMax * plan.d50 * std::sqrt(plan.testDensity / sigma0));
+  else if (t.timeScaling == TimeScaling::Density)
+    plan.testDensity = sigma0 * std::pow(t.targetInertialNumber / (2 * M_PI * csaMax * plan.frequency * plan.d50), 2);
+  for (double csa : t.csa)
+    plan.peakInertialNumber.push_back(csa * 2 * M_PI * plan.frequency * plan.d50 *
+                                      std::sqrt(plan.testDensity / sigma0));
+
+  // METHOD.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
+  const ContactParams law = contactParams(spec);
+  const double r = plan.minRadius;
+  plan.timeStep = spec.numerics.fixedTimeStep > 0 ? spec.numerics.fixedTimeStep
+                                                  : spec.numerics.timeStepFactor * r *
+                                                        std::sqrt(2 * r * plan.testDensity / particleStiffness(law, r));
+  plan.stepsPerCycle = 1 / (plan.frequency * plan.timeStep);
+  plan.maxCycles = static_cast<double>(t.maxCycles);
+  plan.typicalCycles = std::min(kTypicalCycles, plan.maxCycles);
+  const double perCycle = static_cast<double>(plan.tests) * plan.particles * plan.stepsPerCycle;
+  plan.particleStepsTypical = perCycle * plan.typicalCycles;
+  plan.particleStepsUpper = perCycle * plan.maxCycles;
+  plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
+  plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
+
+  const double cov0 = spec.sample.cov.front().seedKey();
+  for (std::string_view name : {stream::kPsd, stream::kRadii, stream::kPlacement})
+    plan.exampleSeeds.emplace_back(std::string(name), streamSeed(spec.seed, name, cov0, 0));
+  return plan;
+}
+
+std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store, int ranks) {
+  std::ostringstream o;
+  const MaterialSpec& m = spec.material;
+  const SamplingSpec& s = spec.sample;
+  const ConsolidationSpec& c = spec.consolidation;
+  const ContactSpec& k = spec.contact;
+  const CyclicTestSpec& t = spec.test;
+  const NumericsSpec& n = spec.numerics;
+
+  std::vector<std::string> covs;
+  for (const CovLevel& level : s.cov) covs.push_back(covText(level));
+
+  o << "campaign " << spec.name << " (" << toString(spec.type) << ", schema " << spec.schema << ") from "
+    << spec.sourcePath << "\n";
+  o << "  store:         " << spec.storePath
+    << (store == StoreState::Absent ? " (does not exist: a run creates it)"
+                                    : " (exists, same campaign: a run resumes it)")
+    << "\n";
+  o << "  material:      " << m.name << " (" << m.source << "), " << m.sieveSize.size() << " sieves "
+    << num(m.sieveSize.front() * 1e3) << "-" << num(m.sieveSize.back() * 1e3) << " mm, d50 "
+    << num(targetPsd(spec).d50() * 1e3) << " mm\n";
+  o << "  samples:       " << plural(plan.covLevels, "COV level") << " (" << yaml::joinChoices(covs, ", ") << ") x "
+    << plural(plan.realizations, "realization") << " = " << plural(plan.samples, "sample") << "\n";
+  o << "  tests:         " << plural(plan.samples, "sample") << " x " << plural(plan.csaCount, "CSA") << " ("
+    << percentList(t.csa) << ") = " << plural(plan.tests, "test") << "\n";
+  o << "  each sample:   " << (plan.particlesEstimated ? "about " : "") << count(plan.particles) << " particles ("
+    << yamlName(s.cellPolicy) << " policy";
+  if (s.cellPolicy != CellPolicy::Particles) o << ", cell " << num(s.cellSize * 1e3) << " mm";
+  if (s.cellPolicy == CellPolicy::FixedCellAndCount) o << ", sizes scaled by about " << num(plan.sizeScale);
+  o << ", " << yamlName(s.drawing) << "-based drawing)\n";
+  o << "  consolidation: to sigma0 " << num(c.sigma0 / 1e3) << " kPa and e0 " << num(c.e0) << ", friction from "
+    << num(c.initialFrictionDeg) << " deg down, "
+    << (c.frictionStepDeg > 0 ? "in " + num(c.frictionStepDeg) + " deg steps"
+                              : "tan(friction) x " + num(c.frictionFactor) + " per step, 0 below " +
+                                    num(c.minFrictionDeg) + " deg")
+    << "\n";
+  o << "  contact:       " << toString(k.law) << " ";
+  if (k.law == StiffnessLaw::PressureScaled)
+    o << "k " << num(k.k) << " 1/m";
+  else
+    o << "E " << num(k.youngModulus / 1e6) << " MPa";
+  o << " (" << toString(k.combination) << "), shear ratio " << num(k.shearRatio) << ", friction " << num(k.frictionDeg)
+    << " deg, rolling " << (k.rolling ? "alpha_r " + num(k.alphaR) + " eta_r " + num(k.etaR) : "off") << ", twisting "
+    << (k.twisting ? "alpha_tw " + num(k.alphaTw) + " eta_tw " + num(k.etaTw) : "off") << "\n";
+
+  std::vector<std::string> inertial;
+  for (double i : plan.peakInertialNumber) inertial.push_back(num(i, 2));
+  o << "  cyclic test:   f " << num(plan.frequency) << " Hz, density " << num(plan.testDensity) << " kg/m^3";
+  if (t.timeScaling != TimeScaling::None)
+    o << " (" << toString(t.timeScaling) << " scaled to inertial number " << num(t.targetInertialNumber)
+      << " at the largest CSA)";
+  o << "; peak inertial number " << yaml::joinChoices(inertial, ", ") << " (limit " << num(n.inertialLimit) << ", "
+    << toString(n.inertialAction) << ")\n";
+  const bool tooFast = std::any_of(plan.peakInertialNumber.begin(), plan.peakInertialNumber.end(),
+                                   [&](double i) { return i > n.inertialLimit; });
+  if (tooFast) o << "                 warning: some tests exceed the quasi-static limit numerics.inertial_limit\n";
+  o << "                 N_U from "
+    << (t.nuCriterion == NuCriterion::Degradation ? "delta <= " + num(t.deltaF) : "p/p0 <= " + num(t.pressureRatio))
+    << " ("
+    << (t.nuCriterion == NuCriterion::Degradation ? "p/p0 <= " + num(t.pressureRatio) : "delta <= " + num(t.deltaF))
+    << " recorded too), " << (t.fractionalNu ? "interpolated between cycles" : "whole cycles") << ", "
+    << t.cyclesAfterFirst << " cycles after the first criterion, at most " << t.maxCycles << " cycles\n";
+
+  o << "  seeds:         each realization's random streams are seeded by a hash of (campaign seed " << spec.seed
+    << ", stream name, COV value, realization index),\n"
+    << "                 so rank count, order and edits of the COV list change no other realization; at COV "
+    << covText(s.cov.front()) << ", realization 0:";
+  for (const auto& [name, seed] : plan.exampleSeeds) {
+    char hex[32];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(seed));
+    o << " " << name << " " << hex;
+  }
+  o << "\n";
+
+  o << "  outputs:       per-cycle q_max, q_min and p for every test";
+  if (spec.outputs.historyPerCycle > 0) o << ", a history of " << spec.outputs.historyPerCycle << " points per cycle";
+  if (spec.outputs.packings) o << ", consolidated packings";
+  if (spec.outputs.fabric) o << ", per-cycle fabric";
+  o << "; checkpoints " << (spec.checkpoint.interval > 0 ? "every " + duration(spec.checkpoint.interval) : "off")
+    << "\n";
+
+  o << "  rough cost:    time step " << num(plan.timeStep) << " s ("
+    << (n.fixedTimeStep > 0 ? std::string("fixed")
+                            : "c " + num(n.timeStepFactor) + ", r_min " + num(plan.minRadius * 1e3) + " mm")
+    << "), " << count(plan.stepsPerCycle) << " steps per cycle\n";
+  o << "                 typical (" << num(plan.typicalCycles)
+    << " cycles per test): " << num(plan.particleStepsTypical, 2) << " particle-steps, about "
+    << duration(plan.coreSecondsTypical) << " on one core";
+  if (ranks > 1) o << ", " << duration(plan.coreSecondsTypical / ranks) << " on " << ranks << " ranks";
+  o << "\n";
+  o << "                 upper bound (" << t.maxCycles << "-cycle cap): " << num(plan.particleStepsUpper, 2)
+    << " particle-steps, about " << duration(plan.coreSecondsUpper) << " on one core";
+  if (ranks > 1) o << ", " << duration(plan.coreSecondsUpper / ranks) << " on " << ranks << " ranks";
+  o << "\n";
+  o << "                 (rough: at " << num(kParticleStepsPerCoreSecond) << " particle-steps/s per core, "
+    << "consolidation not included)\n";
+  return o.str();
+}
+
+std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store) {
+  using nlohmann::json;
+  const MaterialSpec& m = spec.material;
+  json covs = json::array();
+  for (const CovLevel& c : spec.sample.cov) {
+    json level = {{"value", c.value}};
+    if (!c.perSieve.empty()) level["per_sieve"] = c.perSieve;
+    covs.push_back(level);
+  }
+  json materialJson = {{"name", m.name},
+                       {"source", m.source},
+                       {"sieve_size_m", m.sieveSize},
+                       {"percent_finer", m.percentFiner},
+                       {"specific_gravity", m.specificGravity}};
+  if (m.eMax) materialJson["e_max"] = *m.eMax;
+  if (m.eMin) materialJson["e_min"] = *m.eMin;
+  json seeds = json::object();
+  for (const auto& [name, seed] : plan.exampleSeeds) seeds[name] = seed;
+
+  const SamplingSpec& s = spec.sample;
+  const ContactSpec& k = spec.contact;
+  const ConsolidationSpec& c = spec.consolidation;
+  const CyclicTestSpec& t = spec.test;
+  const NumericsSpec& n = spec.numerics;
+  json j;
+  j["campaign"] = {
+      {"name", spec.name},       {"type", toString(spec.type)}, {"schema", spec.schema},         {"seed", spec.seed},
+      {"file", spec.sourcePath}, {"store", spec.storePath},     {"store_state", toString(store)}};
+  j["spec"] = {
+      {"material", materialJson},
+      {"sample",
+       {{"cov", covs},
+        {"realizations", s.realizations},
+        {"particles", s.particles},
+        {"cell_policy", yamlName(s.cellPolicy)},
+        {"cell_size_m", s.cellSize},
+        {"drawing", yamlName(s.drawing)},
+        {"d_fines_m", s.dFines},
+        {"cloud_solid_fraction", s.cloudSolidFraction}}},
+      {"contact",
+       {{"law", toString(k.law)},
+        {"k_per_m", k.k},
+        {"young_modulus_Pa", k.youngModulus},
+        {"combination", toString(k.combination)},
+        {"shear_ratio", k.shearRatio},
+        {"friction_deg", k.frictionDeg},
+        {"rolling", k.rolling},
+        {"alpha_r", k.alphaR},
+        {"eta_r", k.etaR},
+        {"twisting", k.twisting},
+        {"alpha_tw", k.alphaTw},
+        {"eta_tw", k.etaTw}}},
+      {"consolidation",
+       {{"sigma0_Pa", c.sigma0},
+        {"e0", c.e0},
+        {"initial_friction_deg", c.initialFrictionDeg},
+        {"friction_factor", c.frictionFactor},
+        {"friction_step_deg", c.frictionStepDeg},
+        {"min_friction_deg", c.minFrictionDeg},
+        {"rolling_during_compression", c.rollingDuringCompression},
+        {"max_strain_per_step", c.maxStrainPerStep},
+        {"pressure_tolerance", c.pressureTolerance},
+        {"unbalanced_tolerance", c.unbalancedTolerance},
+        {"max_steps", c.maxSteps}}},
+      {"test",
+       {{"csa", t.csa},
+        {"frequency_Hz", t.frequency},
+        {"time_scaling", toString(t.timeScaling)},
+        {"target_inertial_number", t.targetInertialNumber},
+        {"max_cycles", t.maxCycles},
+        {"cycles_after_first", t.cyclesAfterFirst},
+        {"delta_f", t.deltaF},
+        {"p_ratio", t.pressureRatio},
+        {"nu_criterion", toString(t.nuCriterion)},
+        {"fractional_nu", t.fractionalNu}}},
+      {"numerics",
+       {{"density_kg_m3", n.density},
+        {"damping", n.damping},
+        {"time_step_factor", n.timeStepFactor},
+        {"fixed_time_step_s", n.fixedTimeStep},
+        {"skin_factor", n.skinFactor},
+        {"inertial_limit", n.inertialLimit},
+        {"inertial_action", toString(n.inertialAction)}}},
+      {"outputs",
+       {{"history_per_cycle", spec.outputs.historyPerCycle},
+        {"packings", spec.outputs.packings},
+        {"fabric", spec.outputs.fabric}}},
+      {"checkpoint", {{"interval_s", spec.checkpoint.interval}}},
+  };
+  j["plan"] = {{"cov_levels", plan.covLevels},
+               {"realizations_per_cov", plan.realizations},
+               {"samples", plan.samples},
+               {"csa_count", plan.csaCount},
+               {"tests", plan.tests},
+               {"seed_policy", "streamSeed(campaign seed, stream name, COV value, realization index)"},
+               {"example_seeds", seeds}};
+  j["cost"] = {{"rough", true},
+               {"particles_per_sample", plan.particles},
+               {"particles_estimated", plan.particlesEstimated},
+               {"size_scale", plan.sizeScale},
+               {"min_radius_m", plan.minRadius},
+               {"d50_m", plan.d50},
+               {"frequency_Hz", plan.frequency},
+               {"test_density_kg_m3", plan.testDensity},
+               {"peak_inertial_number", plan.peakInertialNumber},
+               {"time_step_s", plan.timeStep},
+               {"steps_per_cycle", plan.stepsPerCycle},
+               {"typical_cycles", plan.typicalCycles},
+               {"max_cycles", plan.maxCycles},
+               {"particle_steps_typical", plan.particleStepsTypical},
+               {"particle_steps_upper", plan.particleStepsUpper},
+               {"particle_steps_per_core_second", kParticleStepsPerCoreSecond},
+               {"core_seconds_typical", plan.coreSecondsTypical},
+               {"core_seconds_upper", plan.coreSecondsUpper},
+               {"consolidation_included", false}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace sgf

@@ -1,0 +1,52 @@
+#pragma once
+// The expanded plan of a campaign as `sgf-mc check` prints it: how many samples and tests, how their
+// seeds are made, and a rough cost. The farm's task list (issue 7) is built from the same spec.
+//
+// The cost is an order of magnitude, not a promise: Δt from METHOD.md §3 at the smallest possible
+// grain (half the finest sieve), steps per cycle 1/(f·Δt), particle-steps N × steps per cycle ×
+// cycles (a typical 20, and the cycle cap as the upper bound), at a measured 6e6 particle-steps/s per
+// core (`sgf-mc bench dem`). Consolidation is not included.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "Campaign.h"
+#include "CampaignStoreCheck.h"
+
+namespace sgf {
+
+inline constexpr double kParticleStepsPerCoreSecond = 6e6;
+inline constexpr double kTypicalCycles = 20;
+
+struct CampaignPlan {
+  std::size_t covLevels = 0, realizations = 0, samples = 0, csaCount = 0, tests = 0;
+
+  double particles = 0;             // N per sample, requested or estimated from the PSD
+  bool particlesEstimated = false;  // true under the fixed_cell policy
+  double sizeScale = 1;             // the fixed_cell_and_count factor on every size, else 1
+  double meanParticleVolume = 0;    // [m³] from the target PSD and the drawing, before scaling
+  double minRadius = 0;             // [m] half the finest sieve, scaled
+  double d50 = 0;                   // [m] mass median diameter of the target PSD, scaled
+
+  double frequency = 0;                    // [Hz] of the cyclic test, after time scaling
+  double testDensity = 0;                  // [kg/m³] of the cyclic test, after time scaling
+  std::vector<double> peakInertialNumber;  // I = CSA·2πf·d50·sqrt(ρ/σ0), one per CSA
+
+  double timeStep = 0;  // [s]
+  double stepsPerCycle = 0;
+  double typicalCycles = 0, maxCycles = 0;
+  double particleStepsTypical = 0, particleStepsUpper = 0;
+  double coreSecondsTypical = 0, coreSecondsUpper = 0;
+
+  std::vector<std::pair<std::string, std::uint64_t>> exampleSeeds;  // per stream, at cov[0], realization 0
+};
+
+CampaignPlan planCampaign(const CampaignSpec& spec);
+
+/// The plan for people; `ranks` > 0 adds the wall time with that many working ranks.
+std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store, int ranks = 0);
+/// The same as JSON, with every resolved key of the spec (SI units).
+std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store);
+
+}  // namespace sgf

@@ -1,0 +1,26 @@
+#pragma once
+// Before a campaign touches its store: a path that already exists must be this campaign's own store
+// (DESIGN.md "Errors": bad input never creates or changes a store). Reads only; the store's writer
+// comes with the farm.
+#include <string>
+
+#include "Campaign.h"
+
+namespace sgf {
+
+enum class StoreState {
+  Absent,        // nothing at the path: a run would create the store
+  SameCampaign,  // an HDF5 file whose root attribute campaign_yaml equals the campaign's text: a run resumes
+};
+
+/// The root attribute holding the campaign file's verbatim text.
+inline constexpr const char* kCampaignYamlAttribute = "campaign_yaml";
+
+/// Throws sgf::Error(BadInput), naming the store and the campaign file, when the store path exists and
+/// is not an HDF5 file, is an HDF5 file without a string attribute campaign_yaml at its root, or holds
+/// a different campaign text. Never creates, opens for writing or modifies any file.
+StoreState inspectStore(const CampaignSpec& spec);
+
+const char* toString(StoreState s);
+
+}  // namespace sgf

@@ -1,0 +1,937 @@
+#include "Store.h"
+
+#include <mpi.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <limits>
+#include <map>
+
+#include "Hdf5.h"
+
+namespace sgf {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+enum class Kind { F64, I64, U64, I32, I8, U8, Str };
+enum class Dim { T, TS, TC, TCK, L, LS, C, S, One };
+
+struct Def {
+  const char* path;
+  Kind kind;
+  Dim dim;
+  const char* units;
+  const char* description;
+};
+
+// The schema, version kStoreSchemaVersion. Order = creation order.
+const std::vector<Def>& schema() {
+  static const std::vector<Def> defs = {
+      // The plan.
+      {"/plan/cov", Kind::F64, Dim::L, "-", "COV level of the sweep (its seed key; the mean of per-sieve values)"},
+      {"/plan/cov_per_sieve", Kind::F64, Dim::LS, "-", "COV of every sieve at each level"},
+      {"/plan/csa", Kind::F64, Dim::C, "-", "single-amplitude axial strain of each test (0.002 = 0.2 %)"},
+      {"/plan/sieve_size", Kind::F64, Dim::S, "m", "sieve sizes of the material, fine to coarse"},
+      {"/plan/target_percent_finer", Kind::F64, Dim::S, "%", "the material's target percent finer by mass"},
+      // The task table.
+      {"/tasks/status", Kind::I8, Dim::T, "-", "0 pending, 1 done, 2 failed (written last)"},
+      {"/tasks/reason", Kind::Str, Dim::T, "-", "why the task failed (empty unless failed)"},
+      {"/tasks/cov_index", Kind::I64, Dim::T, "-", "index of the COV level in /plan/cov"},
+      {"/tasks/realization", Kind::I64, Dim::T, "-", "0-based realization within its COV level"},
+      {"/tasks/cov", Kind::F64, Dim::T, "-", "the COV level's value"},
+      {"/tasks/seed_psd", Kind::U64, Dim::T, "-", "seed of the stream 'psd' (METHOD.md Seeds)"},
+      {"/tasks/seed_radii", Kind::U64, Dim::T, "-", "seed of the stream 'radii'"},
+      {"/tasks/seed_placement", Kind::U64, Dim::T, "-", "seed of the stream 'placement'"},
+      {"/tasks/expected_cost", Kind::F64, Dim::T, "particle-steps", "the plan's rough cost, for scheduling"},
+      {"/tasks/wall_seconds", Kind::F64, Dim::T, "s", "wall time of the task (all its attempts)"},
+      {"/tasks/steps", Kind::U64, Dim::T, "steps", "DEM steps of the task"},
+      {"/tasks/tests_run", Kind::I32, Dim::T, "-", "tests the task ran (CSAs in order)"},
+      // The sample.
+      {"/sample/particles", Kind::I64, Dim::T, "-", "particle count N"},
+      {"/sample/scale_factor", Kind::F64, Dim::T, "-", "size scale s of fixed_cell_and_count, else 1"},
+      {"/sample/cloud_edge", Kind::F64, Dim::T, "m", "edge of the gas-like cloud's periodic cube"},
+      {"/sample/target_percent_finer", Kind::F64, Dim::TS, "%", "the perturbed, repaired target curve of the sample"},
+      {"/sample/percent_finer_mass", Kind::F64, Dim::TS, "%", "generated percent finer by mass at each sieve"},
+      {"/sample/percent_finer_number", Kind::F64, Dim::TS, "%", "generated percent finer by number at each sieve"},
+      {"/sample/d10_mass", Kind::F64, Dim::T, "m", "D10 by mass of the drawn sizes (before the scale factor)"},
+      {"/sample/d30_mass", Kind::F64, Dim::T, "m", "D30 by mass"},
+      {"/sample/d50_mass", Kind::F64, Dim::T, "m", "D50 by mass"},
+      {"/sample/d60_mass", Kind::F64, Dim::T, "m", "D60 by mass"},
+      {"/sample/cu_mass", Kind::F64, Dim::T, "-", "Cu = D60/D10 by mass"},
+      {"/sample/cc_mass", Kind::F64, Dim::T, "-", "Cc = D30^2/(D10 D60) by mass"},
+      {"/sample/fines_mass", Kind::F64, Dim::T, "%", "fines content by mass"},
+      {"/sample/d10_number", Kind::F64, Dim::T, "m", "D10 by number"},
+      {"/sample/d30_number", Kind::F64, Dim::T, "m", "D30 by number"},
+      {"/sample/d50_number", Kind::F64, Dim::T, "m", "D50 by number"},
+      {"/sample/d60_number", Kind::F64, Dim::T, "m", "D60 by number"},
+      {"/sample/cu_number", Kind::F64, Dim::T, "-", "Cu by number"},
+      {"/sample/cc_number", Kind::F64, Dim::T, "-", "Cc by number"},
+      {"/sample/fines_number", Kind::F64, Dim::T, "%", "fines content by number"},
+      {"/sample/repair_flags", Kind::U8, Dim::TS, "-", "PSD repairs per sieve: 1 clamped below, 2 clamped above, 4 raised"},
+      {"/sample/repairs_clamped_below", Kind::I32, Dim::T, "-", "sieves clamped to 0 %"},
+      {"/sample/repairs_clamped_above", Kind::I32, Dim::T, "-", "sieves clamped to 100 %"},
+      {"/sample/repairs_raised", Kind::I32, Dim::T, "-", "sieves raised to the running maximum"},
+      // The consolidation.
+      {"/consolidation/void_ratio", Kind::F64, Dim::T, "-", "void ratio e the tests start from"},
+      {"/consolidation/pressure", Kind::F64, Dim::T, "Pa", "mean stress p the tests start from"},
+      {"/consolidation/friction_at_target_deg", Kind::F64, Dim::T, "degree", "friction at which e <= e0 was reached"},
+      {"/consolidation/void_ratio_initial", Kind::F64, Dim::T, "-", "e after the isotropic compression at the initial friction"},
+      {"/consolidation/unbalanced", Kind::F64, Dim::T, "-", "unbalanced-force ratio at the end"},
+      {"/consolidation/friction_steps", Kind::I32, Dim::T, "-", "friction reductions"},
+      {"/consolidation/re_servoed", Kind::I8, Dim::T, "-", "1 when the calibrated swap needed a re-servo to sigma0"},
+      {"/consolidation/steps", Kind::U64, Dim::T, "steps", "DEM steps of the consolidation"},
+      // The tests.
+      {"/tests/amplitude", Kind::F64, Dim::TC, "-", "CSA (strain control) or CSR (stress control) asked for"},
+      {"/tests/frequency", Kind::F64, Dim::TC, "Hz", "loading frequency after time scaling"},
+      {"/tests/density", Kind::F64, Dim::TC, "kg/m^3", "grain density of the test after time scaling"},
+      {"/tests/nu", Kind::F64, Dim::TC, "cycles", "criterion (a) delta_N <= delta_f: N_U when met, cycles run when censored"},
+      {"/tests/nu_met", Kind::I8, Dim::TC, "-", "1 when criterion (a) was met"},
+      {"/tests/nu_p", Kind::F64, Dim::TC, "cycles", "criterion (b) p <= ratio p0: N_U_p when met, cycles run when censored"},
+      {"/tests/nu_p_met", Kind::I8, Dim::TC, "-", "1 when criterion (b) was met"},
+      {"/tests/nu_strain", Kind::F64, Dim::TC, "cycles", "criterion (a') of stress control: double-amplitude strain"},
+      {"/tests/nu_strain_met", Kind::I8, Dim::TC, "-", "1 when criterion (a') was met"},
+      {"/tests/outcome", Kind::I8, Dim::TC, "-", "0 pending, 1 liquefied, 2 censored, 3 failed (written last)"},
+      {"/tests/control", Kind::I8, Dim::TC, "-", "0 strain control, 1 stress control"},
+      {"/tests/csr", Kind::F64, Dim::TC, "-", "CSR = q_max,1/sigma0"},
+      {"/tests/csa", Kind::F64, Dim::TC, "-", "half the first cycle's double-amplitude axial strain"},
+      {"/tests/p0", Kind::F64, Dim::TC, "Pa", "mean stress at the start of the test"},
+      {"/tests/void_ratio", Kind::F64, Dim::TC, "-", "void ratio of the test (constant volume)"},
+      {"/tests/inertial_number", Kind::F64, Dim::TC, "-", "inertial number at p0 and the peak strain rate"},
+      {"/tests/inertial_number_max", Kind::F64, Dim::TC, "-", "largest inertial number before criterion (b)"},
+      {"/tests/volume_drift", Kind::F64, Dim::TC, "-", "|V/V0 - 1| at the end"},
+      {"/tests/steps", Kind::U64, Dim::TC, "steps", "DEM steps of the test"},
+      {"/tests/wall_seconds", Kind::F64, Dim::TC, "s", "wall time of the test"},
+      {"/tests/stop_reason", Kind::I8, Dim::TC, "-", "0 none, 1 both criteria, 2 after first criterion, 3 cycle cap, 4 other"},
+      {"/tests/cycles_run", Kind::I32, Dim::TC, "cycles", "completed cycles recorded in /cycles"},
+      {"/tests/warnings", Kind::I32, Dim::TC, "-", "number of warnings of the test"},
+      {"/tests/failure", Kind::Str, Dim::TC, "-", "why the test failed (empty unless failed)"},
+      {"/tests/warning", Kind::Str, Dim::TC, "-", "the test's first warning"},
+      // The cycles.
+      {"/cycles/q_max", Kind::F64, Dim::TCK, "Pa", "compression peak of the deviator stress in each cycle"},
+      {"/cycles/q_min", Kind::F64, Dim::TCK, "Pa", "extension peak of the deviator stress"},
+      {"/cycles/p_at_qmax", Kind::F64, Dim::TCK, "Pa", "mean stress at q_max"},
+      {"/cycles/p_at_qmin", Kind::F64, Dim::TCK, "Pa", "mean stress at q_min"},
+      {"/cycles/p_end", Kind::F64, Dim::TCK, "Pa", "mean stress at the end of the cycle"},
+      {"/cycles/strain_max", Kind::F64, Dim::TCK, "-", "largest axial strain of the cycle (compression positive)"},
+      {"/cycles/strain_min", Kind::F64, Dim::TCK, "-", "smallest axial strain of the cycle"},
+      {"/cycles/delta", Kind::F64, Dim::TCK, "-", "delta_N = q_max,N/q_max,1"},
+      // The run.
+      {"/run/ranks", Kind::I32, Dim::One, "-", "MPI ranks of the latest run"},
+  };
+  return defs;
+}
+
+const Def& def(const std::string& path) {
+  static const std::map<std::string, const Def*> index = [] {
+    std::map<std::string, const Def*> m;
+    for (const Def& d : schema()) m[d.path] = &d;
+    return m;
+  }();
+  const auto it = index.find(path);
+  if (it == index.end()) throw Error(ErrorKind::Runtime, "store: no dataset " + path + " in the schema");
+  return *it->second;
+}
+
+std::vector<hsize_t> dims(Dim d, const StoreLayout& l) {
+  const auto T = static_cast<hsize_t>(l.tasks), C = static_cast<hsize_t>(l.csaCount),
+             K = static_cast<hsize_t>(l.cycleCap), S = static_cast<hsize_t>(l.sieveCount),
+             L = static_cast<hsize_t>(l.covLevels);
+  switch (d) {
+    case Dim::T: return {T};
+    case Dim::TS: return {T, S};
+    case Dim::TC: return {T, C};
+    case Dim::TCK: return {T, C, K};
+    case Dim::L: return {L};
+    case Dim::LS: return {L, S};
+    case Dim::C: return {C};
+    case Dim::S: return {S};
+    case Dim::One: return {1};
+  }
+  return {};
+}
+
+h5::Id fileType(Kind k) {
+  switch (k) {
+    case Kind::F64: return h5::type(H5Tcopy(H5T_IEEE_F64LE));
+    case Kind::I64: return h5::type(H5Tcopy(H5T_STD_I64LE));
+    case Kind::U64: return h5::type(H5Tcopy(H5T_STD_U64LE));
+    case Kind::I32: return h5::type(H5Tcopy(H5T_STD_I32LE));
+    case Kind::I8: return h5::type(H5Tcopy(H5T_STD_I8LE));
+    case Kind::U8: return h5::type(H5Tcopy(H5T_STD_U8LE));
+    case Kind::Str: return h5::fixedString(kStoreReasonLength);
+  }
+  return {};
+}
+
+hid_t memType(Kind k) {
+  switch (k) {
+    case Kind::F64: return H5T_NATIVE_DOUBLE;
+    case Kind::I64: return H5T_NATIVE_INT64;
+    case Kind::U64: return H5T_NATIVE_UINT64;
+    case Kind::I32: return H5T_NATIVE_INT32;
+    case Kind::I8: return H5T_NATIVE_INT8;
+    case Kind::U8: return H5T_NATIVE_UINT8;
+    case Kind::Str: return H5I_INVALID_HID;  // the file type itself
+  }
+  return H5I_INVALID_HID;
+}
+
+// The format bounds of every store: [1.8, 1.8]. HDF5 1.10 with the latest bounds (1.10) writes
+// superblock version 3, whose file-status flags mark a file open for writing: after a kill -9 the file
+// then refuses every reopen until `h5clear -s` (SWMR's consistency flags). Version 1.8 bounds give
+// superblock version 2 without those flags, so a killed campaign resumes as it is, and still allow
+// dense attribute storage (the campaign text may exceed the 64 KiB of a compact attribute).
+void setFormatBounds(hid_t fapl) {
+  h5::checkStatus(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "set the format bounds");
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Truncates to at most max bytes without splitting a UTF-8 sequence.
+std::string truncateUtf8(const std::string& s, std::size_t max) {
+  if (s.size() <= max) return s;
+  std::size_t n = max;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  return s.substr(0, n);
+}
+
+std::vector<char> packStrings(const std::vector<std::string>& v) {
+  std::vector<char> buf(v.size() * kStoreReasonLength, '\0');
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string t = truncateUtf8(v[i], kStoreReasonLength);
+    std::memcpy(buf.data() + i * kStoreReasonLength, t.data(), t.size());
+  }
+  return buf;
+}
+
+h5::Id openGroupOrCreate(hid_t file, const std::string& name) {
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0)
+    return h5::group(h5::check(H5Gopen2(file, name.c_str(), H5P_DEFAULT), "open group " + name));
+  return h5::group(h5::check(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                             "create group " + name));
+}
+
+void createDataset(hid_t file, const Def& d, const StoreLayout& layout) {
+  const std::string path = d.path;
+  const std::string groupName = path.substr(0, path.find('/', 1));
+  const h5::Id g = openGroupOrCreate(file, groupName);
+  const std::vector<hsize_t> shape = dims(d.dim, layout);
+  const h5::Id space = h5::space(h5::check(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
+                                           "create the dataspace of " + path));
+  const h5::Id dcpl = h5::plist(h5::check(H5Pcreate(H5P_DATASET_CREATE), "create a dataset property list"));
+  // Contiguous and allocated (and filled) now: later independent writes change no metadata.
+  h5::checkStatus(H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS), "set a contiguous layout");
+  h5::checkStatus(H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY), "set early allocation");
+  h5::checkStatus(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), "set the fill time");
+  h5::checkStatus(H5Pset_obj_track_times(dcpl.get(), 0), "turn off time tracking");
+  const h5::Id ftype = fileType(d.kind);
+  if (d.kind == Kind::F64) {
+    const double nan = kNaN;
+    h5::checkStatus(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &nan), "set the fill value");
+  }
+  const h5::Id ds = h5::dataset(h5::check(
+      H5Dcreate2(file, path.c_str(), ftype.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      "create dataset " + path));
+  h5::writeStringAttribute(ds.get(), "units", d.units);
+  h5::writeStringAttribute(ds.get(), "description", d.description);
+}
+
+// Writes a whole dataset from a serial creator.
+void writeWhole(hid_t file, const std::string& path, const void* data) {
+  const Def& d = def(path);
+  const h5::Id ds = h5::dataset(h5::check(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "open " + path));
+  if (d.kind == Kind::Str) {
+    const h5::Id t = h5::fixedString(kStoreReasonLength);
+    h5::checkStatus(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + path);
+  } else {
+    h5::checkStatus(H5Dwrite(ds.get(), memType(d.kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + path);
+  }
+}
+
+std::vector<double> padded(const std::vector<double>& v, std::size_t n) {
+  std::vector<double> out(n, kNaN);
+  std::copy_n(v.begin(), std::min(n, v.size()), out.begin());
+  return out;
+}
+
+StoreInfo readInfo(hid_t file, const std::string& path) {
+  StoreInfo info;
+  auto need = [&](const char* name, std::string& out) {
+    if (!h5::readStringAttribute(file, name, out))
+      badInput(path + ": not an sgf-mc store (no root attribute '" + name + "')");
+  };
+  auto needInt = [&](const char* name) {
+    std::int64_t v = 0;
+    if (!h5::readIntAttribute(file, name, v) || v < 0)
+      badInput(path + ": not an sgf-mc store (no integer root attribute '" + name + "')");
+    return v;
+  };
+  need("campaign_yaml", info.campaignYaml);
+  info.schemaVersion = needInt("schema_version");
+  if (info.schemaVersion != kStoreSchemaVersion)
+    badInput(path + ": a store of schema version " + std::to_string(info.schemaVersion) + "; this sgf-mc reads " +
+             std::to_string(kStoreSchemaVersion));
+  need("campaign_name", info.campaignName);
+  need("sgf_version", info.version);
+  need("git_revision", info.gitRevision);
+  h5::readStringAttribute(file, "created_utc", info.createdUtc);
+  h5::readStringAttribute(file, "nu_criterion", info.nuCriterion);
+  info.layout.tasks = static_cast<std::size_t>(needInt("tasks"));
+  info.layout.csaCount = static_cast<std::size_t>(needInt("csa_count"));
+  info.layout.cycleCap = static_cast<std::size_t>(needInt("cycle_cap"));
+  info.layout.sieveCount = static_cast<std::size_t>(needInt("sieve_count"));
+  info.layout.covLevels = static_cast<std::size_t>(needInt("cov_levels"));
+  info.layout.realizations = needInt("realizations");
+  return info;
+}
+
+// Opens every dataset of the schema and checks its shape against the layout.
+std::map<std::string, h5::Id> openDatasets(hid_t file, const StoreInfo& info, const std::string& path) {
+  std::map<std::string, h5::Id> out;
+  for (const Def& d : schema()) {
+    if (H5Lexists(file, d.path, H5P_DEFAULT) <= 0 || H5Oexists_by_name(file, d.path, H5P_DEFAULT) <= 0)
+      badInput(path + ": not a complete sgf-mc store (no dataset " + d.path + ")");
+    h5::Id ds = h5::dataset(h5::check(H5Dopen2(file, d.path, H5P_DEFAULT), std::string("open ") + d.path));
+    if (h5::extent(ds.get()) != dims(d.dim, info.layout))
+      badInput(path + ": dataset " + d.path + " does not have the shape its root attributes promise");
+    out.emplace(d.path, std::move(ds));
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* toString(TaskStatus s) {
+  switch (s) {
+    case TaskStatus::Pending: return "pending";
+    case TaskStatus::Done: return "done";
+    case TaskStatus::Failed: return "failed";
+  }
+  return "?";
+}
+
+const char* toString(TestOutcome o) {
+  switch (o) {
+    case TestOutcome::Pending: return "pending";
+    case TestOutcome::Liquefied: return "liquefied";
+    case TestOutcome::Censored: return "censored";
+    case TestOutcome::Failed: return "failed";
+  }
+  return "?";
+}
+
+TestOutcome testOutcome(const TestRecord& test, NuCriterion criterion) {
+  if (!test.failure.empty()) return TestOutcome::Failed;
+  const CyclicTestResult& r = test.result;
+  bool met = false;
+  if (r.control == CyclicControl::Stress) met = r.byStrain.met;
+  else met = criterion == NuCriterion::PressureRatio ? r.byPressure.met : r.byDegradation.met;
+  return met ? TestOutcome::Liquefied : TestOutcome::Censored;
+}
+
+StopReason stopReasonCode(const std::string& reason) {
+  if (reason.empty()) return StopReason::None;
+  if (reason == "both criteria") return StopReason::BothCriteria;
+  if (reason == "after first criterion") return StopReason::AfterFirstCriterion;
+  if (reason == "cycle cap") return StopReason::CycleCap;
+  return StopReason::Other;
+}
+
+std::string stopReasonText(StopReason code) {
+  switch (code) {
+    case StopReason::None: return "";
+    case StopReason::BothCriteria: return "both criteria";
+    case StopReason::AfterFirstCriterion: return "after first criterion";
+    case StopReason::CycleCap: return "cycle cap";
+    case StopReason::Other: return "other";
+  }
+  return "other";
+}
+
+StoreLayout storeLayout(const CampaignSpec& spec) {
+  StoreLayout l;
+  l.tasks = spec.samples();
+  l.csaCount = spec.test.csa.size();
+  l.cycleCap = static_cast<std::size_t>(spec.test.maxCycles);
+  l.sieveCount = spec.material.sieveSize.size();
+  l.covLevels = spec.sample.cov.size();
+  l.realizations = spec.sample.realizations;
+  return l;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Creation
+
+void createStore(const std::string& path, const StoreCreateInfo& info) {
+  const StoreLayout& L = info.layout;
+  if (info.rows.size() != L.tasks) throw Error(ErrorKind::Runtime, "store: plan rows do not match the layout");
+  const std::string temp = path + ".creating";
+  const h5::Quiet quiet;
+  try {
+    const h5::Id fapl = h5::plist(h5::check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"));
+    setFormatBounds(fapl.get());
+    h5::Id file = h5::file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+    if (!file.ok()) {
+      const int err = errno;
+      throw Error(ErrorKind::Runtime, "cannot create the store " + path + " (as " + temp + ")" +
+                                          (err ? std::string(": ") + std::strerror(err) : std::string()));
+    }
+    const hid_t f = file.get();
+    h5::writeStringAttribute(f, "campaign_yaml", info.campaignYaml);
+    h5::writeStringAttribute(f, "campaign_name", info.campaignName);
+    const std::int64_t schemaVersion = kStoreSchemaVersion;
+    h5::writeScalarAttribute(f, "schema_version", H5T_STD_I64LE, H5T_NATIVE_INT64, schemaVersion);
+    h5::writeStringAttribute(f, "sgf_version", info.version);
+    h5::writeStringAttribute(f, "git_revision", info.gitRevision);
+    unsigned maj = 0, min = 0, rel = 0;
+    H5get_libversion(&maj, &min, &rel);
+    h5::writeStringAttribute(f, "hdf5_version",
+                             std::to_string(maj) + "." + std::to_string(min) + "." + std::to_string(rel));
+    h5::writeStringAttribute(f, "created_utc", utcNow());
+    auto putInt = [&](const char* name, std::int64_t v) {
+      h5::writeScalarAttribute(f, name, H5T_STD_I64LE, H5T_NATIVE_INT64, v);
+    };
+    putInt("tasks", static_cast<std::int64_t>(L.tasks));
+    putInt("csa_count", static_cast<std::int64_t>(L.csaCount));
+    putInt("cycle_cap", static_cast<std::int64_t>(L.cycleCap));
+    putInt("sieve_count", static_cast<std::int64_t>(L.sieveCount));
+    putInt("cov_levels", static_cast<std::int64_t>(L.covLevels));
+    putInt("realizations", L.realizations);
+    h5::writeStringAttribute(f, "nu_criterion", info.nuCriterion == NuCriterion::PressureRatio ? "p_ratio" : "delta");
+    h5::writeStringAttribute(f, "task_order", "task = cov_index * realizations + realization");
+    h5::writeStringAttribute(f, "status_codes", "0 pending, 1 done, 2 failed");
+    h5::writeStringAttribute(f, "outcome_codes", "0 pending, 1 liquefied, 2 censored, 3 failed");
+    h5::writeStringAttribute(f, "stop_reason_codes",
+                             "0 none, 1 both criteria, 2 after first criterion, 3 cycle cap, 4 other");
+    h5::writeStringAttribute(f, "control_codes", "0 strain, 1 stress");
+
+    for (const Def& d : schema()) createDataset(f, d, L);
+
+    // The plan's rows.
+    writeWhole(f, "/plan/cov", padded(info.cov, L.covLevels).data());
+    std::vector<double> perSieve(L.covLevels * L.sieveCount, kNaN);
+    for (std::size_t i = 0; i < L.covLevels && i < info.covPerSieve.size(); ++i)
+      for (std::size_t s = 0; s < L.sieveCount && s < info.covPerSieve[i].size(); ++s)
+        perSieve[i * L.sieveCount + s] = info.covPerSieve[i][s];
+    writeWhole(f, "/plan/cov_per_sieve", perSieve.data());
+    writeWhole(f, "/plan/csa", padded(info.csa, L.csaCount).data());
+    writeWhole(f, "/plan/sieve_size", padded(info.sieveSize, L.sieveCount).data());
+    writeWhole(f, "/plan/target_percent_finer", padded(info.targetPercentFiner, L.sieveCount).data());
+    std::vector<std::int64_t> covIndex, realization;
+    std::vector<double> cov, cost;
+    std::vector<std::uint64_t> sPsd, sRadii, sPlacement;
+    for (const StorePlanRow& r : info.rows) {
+      covIndex.push_back(static_cast<std::int64_t>(r.covIndex));
+      realization.push_back(r.realization);
+      cov.push_back(r.cov);
+      cost.push_back(r.expectedCost);
+      sPsd.push_back(r.seedPsd);
+      sRadii.push_back(r.seedRadii);
+      sPlacement.push_back(r.seedPlacement);
+    }
+    if (L.tasks > 0) {
+      writeWhole(f, "/tasks/cov_index", covIndex.data());
+      writeWhole(f, "/tasks/realization", realization.data());
+      writeWhole(f, "/tasks/cov", cov.data());
+      writeWhole(f, "/tasks/expected_cost", cost.data());
+      writeWhole(f, "/tasks/seed_psd", sPsd.data());
+      writeWhole(f, "/tasks/seed_radii", sRadii.data());
+      writeWhole(f, "/tasks/seed_placement", sPlacement.data());
+    }
+    h5::checkStatus(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the new store");
+    if (!file.reset()) throw Error(ErrorKind::Runtime, "HDF5: close the new store");
+    // Make the bytes durable before the name appears.
+    if (FILE* fp = std::fopen(temp.c_str(), "rb+")) {
+      ::fsync(fileno(fp));
+      std::fclose(fp);
+    }
+    if (std::rename(temp.c_str(), path.c_str()) != 0)
+      throw Error(ErrorKind::Runtime, "cannot create the store " + path + ": " + std::strerror(errno));
+  } catch (const Error& e) {
+    std::remove(temp.c_str());
+    if (std::string(e.what()).find(path) != std::string::npos) throw;
+    throw Error(ErrorKind::Runtime, "cannot create the store " + path + ": " + e.what());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Writer
+
+struct StoreWriter::Impl {
+  std::string path;
+  StoreAccess access = StoreAccess::Serial;
+  h5::Id file, dxpl;
+  StoreInfo info;
+  std::map<std::string, h5::Id> datasets;
+
+  hid_t ds(const std::string& name) const {
+    const auto it = datasets.find(name);
+    if (it == datasets.end()) throw Error(ErrorKind::Runtime, "store: no dataset " + name);
+    return it->second.get();
+  }
+
+  // Writes `count` consecutive elements of the dataset starting at the row `row` of its first dimension.
+  void writeRow(const std::string& name, std::size_t row, const void* data) {
+    const Def& d = def(name);
+    const hid_t id = ds(name);
+    std::vector<hsize_t> shape = dims(d.dim, info.layout);
+    std::vector<hsize_t> start(shape.size(), 0), count = shape;
+    start[0] = row;
+    count[0] = 1;
+    hsize_t n = 1;
+    for (hsize_t c : count) n *= c;
+    if (n == 0) return;
+    const h5::Id fspace = h5::space(h5::check(H5Dget_space(id), "get the dataspace of " + name));
+    h5::checkStatus(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+                    "select a row of " + name);
+    const h5::Id mspace = h5::space(h5::check(H5Screate_simple(1, &n, nullptr), "create a memory dataspace"));
+    h5::Id strType;
+    hid_t mtype = memType(d.kind);
+    if (d.kind == Kind::Str) {
+      strType = h5::fixedString(kStoreReasonLength);
+      mtype = strType.get();
+    }
+    h5::checkStatus(H5Dwrite(id, mtype, mspace.get(), fspace.get(), dxpl.get(), data),
+                    "write row " + std::to_string(row) + " of " + name + " in " + path);
+  }
+  template <class T>
+  void put(const std::string& name, std::size_t row, const std::vector<T>& v) {
+    writeRow(name, row, v.data());
+  }
+  template <class T>
+  void put1(const std::string& name, std::size_t row, T v) {
+    writeRow(name, row, &v);
+  }
+};
+
+StoreWriter::StoreWriter(const std::string& path, StoreAccess access) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  m.access = access;
+  const h5::Quiet quiet;
+  const h5::Id fapl = h5::plist(h5::check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"));
+  setFormatBounds(fapl.get());
+  // No raw-data sieve buffer: every row write goes to the file at once (a kill -9 right after a task's
+  // status loses nothing). The MPI-IO driver has none anyway.
+  h5::checkStatus(H5Pset_sieve_buf_size(fapl.get(), 0), "turn off the sieve buffer");
+  m.dxpl = h5::plist(h5::check(H5Pcreate(H5P_DATASET_XFER), "create a transfer list"));
+  if (access == StoreAccess::MpiWorld) {
+    h5::checkStatus(H5Pset_fapl_mpio(fapl.get(), MPI_COMM_WORLD, MPI_INFO_NULL), "set the MPI-IO driver");
+    // Row writes are independent: no rank waits for another per task.
+    h5::checkStatus(H5Pset_dxpl_mpio(m.dxpl.get(), H5FD_MPIO_INDEPENDENT), "set independent transfers");
+  }
+  m.file = h5::file(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()));
+  if (!m.file.ok()) throw Error(ErrorKind::Runtime, "cannot open the store " + path + " for writing");
+  m.info = readInfo(m.file.get(), path);
+  m.datasets = openDatasets(m.file.get(), m.info, path);
+}
+
+StoreWriter::~StoreWriter() {
+  if (impl_ && impl_->file.ok()) {
+    try {
+      close();
+    } catch (...) {
+    }
+  }
+}
+
+const StoreInfo& StoreWriter::info() const { return impl_->info; }
+
+std::vector<TaskStatus> StoreWriter::statuses() const {
+  const Impl& m = *impl_;
+  std::vector<std::int8_t> raw(m.info.layout.tasks);
+  if (!raw.empty())
+    h5::checkStatus(H5Dread(m.ds("/tasks/status"), H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, m.dxpl.get(), raw.data()),
+                    "read /tasks/status of " + m.path);
+  std::vector<TaskStatus> out;
+  for (std::int8_t v : raw) out.push_back(v == 1 ? TaskStatus::Done : v == 2 ? TaskStatus::Failed : TaskStatus::Pending);
+  return out;
+}
+
+void StoreWriter::writeRanks(int ranks) {
+  const std::int32_t r = ranks;
+  impl_->writeRow("/run/ranks", 0, &r);
+}
+
+void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatus status, const std::string& reason,
+                            NuCriterion criterion, const std::function<void()>& afterResults) {
+  Impl& m = *impl_;
+  const StoreLayout& L = m.info.layout;
+  if (t >= L.tasks) throw Error(ErrorKind::Runtime, "store: task " + std::to_string(t) + " out of range");
+  const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
+  const h5::Quiet quiet;
+
+  // The task's own rows.
+  m.put1("/tasks/wall_seconds", t, r.wallSeconds);
+  m.put1("/tasks/steps", t, static_cast<std::uint64_t>(r.steps));
+  const std::size_t testsRun = std::min(r.tests.size(), C);
+  m.put1("/tasks/tests_run", t, static_cast<std::int32_t>(testsRun));
+
+  // The sample.
+  m.put1("/sample/particles", t, static_cast<std::int64_t>(r.particles));
+  m.put1("/sample/scale_factor", t, r.scaleFactor);
+  m.put1("/sample/cloud_edge", t, r.cloudEdge);
+  m.put("/sample/target_percent_finer", t, padded(r.targetPercentFiner, S));
+  m.put("/sample/percent_finer_mass", t, padded(r.byMass.percentFiner, S));
+  m.put("/sample/percent_finer_number", t, padded(r.byNumber.percentFiner, S));
+  const auto grading = [&](const GradingStatistics& g, const std::string& suffix) {
+    m.put1("/sample/d10_" + suffix, t, g.d10);
+    m.put1("/sample/d30_" + suffix, t, g.d30);
+    m.put1("/sample/d50_" + suffix, t, g.d50);
+    m.put1("/sample/d60_" + suffix, t, g.d60);
+    m.put1("/sample/cu_" + suffix, t, g.cu);
+    m.put1("/sample/cc_" + suffix, t, g.cc);
+    m.put1("/sample/fines_" + suffix, t, g.fines);
+  };
+  grading(r.byMass, "mass");
+  grading(r.byNumber, "number");
+  std::vector<std::uint8_t> flags(S, 0);
+  for (std::size_t i : r.repairs.clampedBelow) if (i < S) flags[i] |= 1;
+  for (std::size_t i : r.repairs.clampedAbove) if (i < S) flags[i] |= 2;
+  for (std::size_t i : r.repairs.raised) if (i < S) flags[i] |= 4;
+  m.put("/sample/repair_flags", t, flags);
+  m.put1("/sample/repairs_clamped_below", t, static_cast<std::int32_t>(r.repairs.clampedBelow.size()));
+  m.put1("/sample/repairs_clamped_above", t, static_cast<std::int32_t>(r.repairs.clampedAbove.size()));
+  m.put1("/sample/repairs_raised", t, static_cast<std::int32_t>(r.repairs.raised.size()));
+
+  // The consolidation.
+  const ConsolidationResult& c = r.consolidation;
+  m.put1("/consolidation/void_ratio", t, c.voidRatio);
+  m.put1("/consolidation/pressure", t, c.pressure);
+  m.put1("/consolidation/friction_at_target_deg", t, c.frictionAtTargetDeg);
+  m.put1("/consolidation/void_ratio_initial", t, c.voidRatioInitial);
+  m.put1("/consolidation/unbalanced", t, c.unbalanced);
+  m.put1("/consolidation/friction_steps", t, static_cast<std::int32_t>(c.frictionSteps));
+  m.put1("/consolidation/re_servoed", t, static_cast<std::int8_t>(c.reServoed ? 1 : 0));
+  m.put1("/consolidation/steps", t, static_cast<std::uint64_t>(c.steps));
+
+  // The tests, [C], and their cycles, [C][K]; tests not run keep NaN, and fail with the task.
+  std::vector<double> amplitude(C, kNaN), frequency(C, kNaN), density(C, kNaN), nu(C, kNaN), nuP(C, kNaN),
+      nuS(C, kNaN), csr(C, kNaN), csa(C, kNaN), p0(C, kNaN), e(C, kNaN), in(C, kNaN), inMax(C, kNaN),
+      drift(C, kNaN), wall(C, kNaN);
+  std::vector<std::int8_t> nuMet(C, 0), nuPMet(C, 0), nuSMet(C, 0), outcome(C, 0), control(C, 0), stop(C, 0);
+  std::vector<std::int32_t> cyclesRun(C, 0), warnings(C, 0);
+  std::vector<std::uint64_t> steps(C, 0);
+  std::vector<std::string> failure(C), warning(C);
+  std::vector<double> qMax(C * K, kNaN), qMin(C * K, kNaN), pQMax(C * K, kNaN), pQMin(C * K, kNaN),
+      pEnd(C * K, kNaN), sMax(C * K, kNaN), sMin(C * K, kNaN), delta(C * K, kNaN);
+  const std::string notRun = r.failure.empty() ? "not run" : "not run: the realization failed";
+  for (std::size_t j = 0; j < C; ++j) {
+    if (j >= testsRun) {
+      outcome[j] = static_cast<std::int8_t>(status == TaskStatus::Pending ? TestOutcome::Pending : TestOutcome::Failed);
+      if (status != TaskStatus::Pending) failure[j] = notRun;
+      continue;
+    }
+    const TestRecord& tr = r.tests[j];
+    const CyclicTestResult& x = tr.result;
+    amplitude[j] = tr.amplitude;
+    frequency[j] = tr.frequency;
+    density[j] = tr.density;
+    nu[j] = x.byDegradation.cycles;
+    nuMet[j] = x.byDegradation.met;
+    nuP[j] = x.byPressure.cycles;
+    nuPMet[j] = x.byPressure.met;
+    nuS[j] = x.byStrain.cycles;
+    nuSMet[j] = x.byStrain.met;
+    outcome[j] = static_cast<std::int8_t>(testOutcome(tr, criterion));
+    control[j] = x.control == CyclicControl::Stress ? 1 : 0;
+    csr[j] = x.csr;
+    csa[j] = x.csa;
+    p0[j] = x.p0;
+    e[j] = x.voidRatio;
+    in[j] = x.inertialNumber;
+    inMax[j] = x.inertialNumberMax;
+    drift[j] = x.volumeDrift;
+    steps[j] = x.steps;
+    wall[j] = x.wallSeconds;
+    stop[j] = static_cast<std::int8_t>(stopReasonCode(x.stopReason));
+    const std::size_t n = std::min(x.cycles.size(), K);
+    cyclesRun[j] = static_cast<std::int32_t>(n);
+    warnings[j] = static_cast<std::int32_t>(x.warnings.size());
+    failure[j] = tr.failure;
+    if (!x.warnings.empty()) warning[j] = x.warnings.front();
+    for (std::size_t k = 0; k < n; ++k) {
+      const CycleRecord& cr = x.cycles[k];
+      const std::size_t at = j * K + k;
+      qMax[at] = cr.qMax;
+      qMin[at] = cr.qMin;
+      pQMax[at] = cr.pAtQMax;
+      pQMin[at] = cr.pAtQMin;
+      pEnd[at] = cr.pEnd;
+      sMax[at] = cr.strainMax;
+      sMin[at] = cr.strainMin;
+      delta[at] = k < x.delta.size() ? x.delta[k] : kNaN;
+    }
+  }
+  m.put("/tests/amplitude", t, amplitude);
+  m.put("/tests/frequency", t, frequency);
+  m.put("/tests/density", t, density);
+  m.put("/tests/nu", t, nu);
+  m.put("/tests/nu_met", t, nuMet);
+  m.put("/tests/nu_p", t, nuP);
+  m.put("/tests/nu_p_met", t, nuPMet);
+  m.put("/tests/nu_strain", t, nuS);
+  m.put("/tests/nu_strain_met", t, nuSMet);
+  m.put("/tests/control", t, control);
+  m.put("/tests/csr", t, csr);
+  m.put("/tests/csa", t, csa);
+  m.put("/tests/p0", t, p0);
+  m.put("/tests/void_ratio", t, e);
+  m.put("/tests/inertial_number", t, in);
+  m.put("/tests/inertial_number_max", t, inMax);
+  m.put("/tests/volume_drift", t, drift);
+  m.put("/tests/steps", t, steps);
+  m.put("/tests/wall_seconds", t, wall);
+  m.put("/tests/stop_reason", t, stop);
+  m.put("/tests/cycles_run", t, cyclesRun);
+  m.put("/tests/warnings", t, warnings);
+  m.put("/tests/failure", t, packStrings(failure));
+  m.put("/tests/warning", t, packStrings(warning));
+  m.put("/cycles/q_max", t, qMax);
+  m.put("/cycles/q_min", t, qMin);
+  m.put("/cycles/p_at_qmax", t, pQMax);
+  m.put("/cycles/p_at_qmin", t, pQMin);
+  m.put("/cycles/p_end", t, pEnd);
+  m.put("/cycles/strain_max", t, sMax);
+  m.put("/cycles/strain_min", t, sMin);
+  m.put("/cycles/delta", t, delta);
+
+  if (afterResults) afterResults();
+
+  // Last: the outcomes, the reason, the status.
+  m.put("/tests/outcome", t, outcome);
+  m.put("/tasks/reason", t, packStrings({status == TaskStatus::Failed ? reason : std::string()}));
+  m.put1("/tasks/status", t, static_cast<std::int8_t>(status));
+}
+
+void StoreWriter::close() {
+  Impl& m = *impl_;
+  if (!m.file.ok()) return;
+  m.datasets.clear();
+  // H5Fclose is collective under MPI-IO; every rank calls it once.
+  const bool fine = m.file.reset();
+  m.dxpl.reset();
+  if (!fine) throw Error(ErrorKind::Runtime, "HDF5: closing the store " + m.path + " failed");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Reader
+
+struct StoreReader::Impl {
+  std::string path;
+  h5::Id file;
+  StoreInfo info;
+  std::map<std::string, h5::Id> datasets;
+  mutable std::map<std::string, std::vector<double>> numbers;
+  mutable std::map<std::string, std::vector<std::string>> texts;
+
+  hid_t ds(const std::string& name) const {
+    const auto it = datasets.find(name);
+    if (it == datasets.end()) throw Error(ErrorKind::Runtime, path + ": no dataset " + name);
+    return it->second.get();
+  }
+  const std::vector<double>& num(const std::string& name) const {
+    auto it = numbers.find(name);
+    if (it != numbers.end()) return it->second;
+    const hid_t id = ds(name);
+    hsize_t n = 1;
+    for (hsize_t d : h5::extent(id)) n *= d;
+    std::vector<double> v(n);
+    if (n) h5::checkStatus(H5Dread(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + name);
+    return numbers.emplace(name, std::move(v)).first->second;
+  }
+  const std::vector<std::string>& str(const std::string& name) const {
+    auto it = texts.find(name);
+    if (it != texts.end()) return it->second;
+    const hid_t id = ds(name);
+    hsize_t n = 1;
+    for (hsize_t d : h5::extent(id)) n *= d;
+    std::vector<char> buf(n * kStoreReasonLength);
+    const h5::Id t = h5::fixedString(kStoreReasonLength);
+    if (n) h5::checkStatus(H5Dread(id, t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "read " + name);
+    std::vector<std::string> v(n);
+    for (hsize_t i = 0; i < n; ++i) {
+      const char* p = buf.data() + i * kStoreReasonLength;
+      v[i].assign(p, ::strnlen(p, kStoreReasonLength));
+    }
+    return texts.emplace(name, std::move(v)).first->second;
+  }
+};
+
+StoreReader::StoreReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  const h5::Quiet quiet;
+  if (::access(path.c_str(), R_OK) != 0) badInput(path + ": cannot read the store: " + std::strerror(errno));
+  if (H5Fis_hdf5(path.c_str()) <= 0) badInput(path + ": not an HDF5 file, so no sgf-mc store");
+  const h5::Id fapl = h5::plist(h5::check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"));
+  setFormatBounds(fapl.get());
+  m.file = h5::file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()));
+  if (!m.file.ok()) badInput(path + ": an HDF5 file that cannot be opened for reading");
+  m.info = readInfo(m.file.get(), path);
+  m.datasets = openDatasets(m.file.get(), m.info, path);
+}
+
+StoreReader::~StoreReader() = default;
+
+const StoreInfo& StoreReader::info() const { return impl_->info; }
+
+std::vector<TaskStatus> StoreReader::statuses() const {
+  std::vector<TaskStatus> out;
+  for (double v : impl_->num("/tasks/status"))
+    out.push_back(v == 1 ? TaskStatus::Done : v == 2 ? TaskStatus::Failed : TaskStatus::Pending);
+  return out;
+}
+
+std::vector<std::string> StoreReader::reasons() const { return impl_->str("/tasks/reason"); }
+std::vector<double> StoreReader::wallSeconds() const { return impl_->num("/tasks/wall_seconds"); }
+int StoreReader::lastRanks() const { return static_cast<int>(impl_->num("/run/ranks").at(0)); }
+
+RealizationResult StoreReader::realization(std::size_t t) const {
+  const Impl& m = *impl_;
+  const StoreLayout& L = m.info.layout;
+  if (t >= L.tasks) throw Error(ErrorKind::Runtime, m.path + ": task " + std::to_string(t) + " out of range");
+  const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
+  const auto at = [&](const char* name, std::size_t i = 0) { return m.num(name).at(i); };
+  const auto row = [&](const char* name, std::size_t from, std::size_t n) {
+    const std::vector<double>& v = m.num(name);
+    return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from),
+                               v.begin() + static_cast<std::ptrdiff_t>(from + n));
+  };
+  const auto curve = [&](const char* name) {
+    std::vector<double> v = row(name, t * S, S);
+    if (std::all_of(v.begin(), v.end(), [](double x) { return std::isnan(x); })) v.clear();
+    return v;
+  };
+  RealizationResult r;
+  r.covIndex = static_cast<std::size_t>(at("/tasks/cov_index", t));
+  r.realization = static_cast<std::int64_t>(at("/tasks/realization", t));
+  r.cov = at("/tasks/cov", t);
+  r.failure = static_cast<TaskStatus>(static_cast<int>(at("/tasks/status", t))) == TaskStatus::Failed
+                  ? m.str("/tasks/reason").at(t)
+                  : std::string();
+  r.wallSeconds = at("/tasks/wall_seconds", t);
+  r.steps = static_cast<std::uint64_t>(at("/tasks/steps", t));
+  r.particles = static_cast<std::size_t>(at("/sample/particles", t));
+  r.scaleFactor = at("/sample/scale_factor", t);
+  r.cloudEdge = at("/sample/cloud_edge", t);
+  r.targetPercentFiner = curve("/sample/target_percent_finer");
+  const auto grading = [&](GradingStatistics& g, const std::string& suffix) {
+    g.percentFiner = curve(suffix == "mass" ? "/sample/percent_finer_mass" : "/sample/percent_finer_number");
+    g.d10 = at(("/sample/d10_" + suffix).c_str(), t);
+    g.d30 = at(("/sample/d30_" + suffix).c_str(), t);
+    g.d50 = at(("/sample/d50_" + suffix).c_str(), t);
+    g.d60 = at(("/sample/d60_" + suffix).c_str(), t);
+    g.cu = at(("/sample/cu_" + suffix).c_str(), t);
+    g.cc = at(("/sample/cc_" + suffix).c_str(), t);
+    g.fines = at(("/sample/fines_" + suffix).c_str(), t);
+  };
+  grading(r.byMass, "mass");
+  grading(r.byNumber, "number");
+  for (std::size_t s = 0; s < S; ++s) {
+    const auto f = static_cast<unsigned>(at("/sample/repair_flags", t * S + s));
+    if (f & 1) r.repairs.clampedBelow.push_back(s);
+    if (f & 2) r.repairs.clampedAbove.push_back(s);
+    if (f & 4) r.repairs.raised.push_back(s);
+  }
+  ConsolidationResult& c = r.consolidation;
+  c.voidRatio = at("/consolidation/void_ratio", t);
+  c.pressure = at("/consolidation/pressure", t);
+  c.frictionAtTargetDeg = at("/consolidation/friction_at_target_deg", t);
+  c.voidRatioInitial = at("/consolidation/void_ratio_initial", t);
+  c.unbalanced = at("/consolidation/unbalanced", t);
+  c.frictionSteps = static_cast<int>(at("/consolidation/friction_steps", t));
+  c.reServoed = at("/consolidation/re_servoed", t) != 0;
+  c.steps = static_cast<std::uint64_t>(at("/consolidation/steps", t));
+
+  const auto testsRun = std::min(C, static_cast<std::size_t>(at("/tasks/tests_run", t)));
+  for (std::size_t j = 0; j < testsRun; ++j) {
+    const std::size_t i = t * C + j;
+    TestRecord tr;
+    tr.amplitude = at("/tests/amplitude", i);
+    tr.frequency = at("/tests/frequency", i);
+    tr.density = at("/tests/density", i);
+    tr.failure = m.str("/tests/failure").at(i);
+    CyclicTestResult& x = tr.result;
+    x.byDegradation = {at("/tests/nu_met", i) != 0, at("/tests/nu", i)};
+    x.byPressure = {at("/tests/nu_p_met", i) != 0, at("/tests/nu_p", i)};
+    x.byStrain = {at("/tests/nu_strain_met", i) != 0, at("/tests/nu_strain", i)};
+    x.control = at("/tests/control", i) != 0 ? CyclicControl::Stress : CyclicControl::Strain;
+    x.csr = at("/tests/csr", i);
+    x.csa = at("/tests/csa", i);
+    x.p0 = at("/tests/p0", i);
+    x.voidRatio = at("/tests/void_ratio", i);
+    x.inertialNumber = at("/tests/inertial_number", i);
+    x.inertialNumberMax = at("/tests/inertial_number_max", i);
+    x.volumeDrift = at("/tests/volume_drift", i);
+    x.steps = static_cast<std::uint64_t>(at("/tests/steps", i));
+    x.wallSeconds = at("/tests/wall_seconds", i);
+    x.stopReason = stopReasonText(static_cast<StopReason>(static_cast<int>(at("/tests/stop_reason", i))));
+    const std::string w = m.str("/tests/warning").at(i);
+    if (!w.empty()) x.warnings.push_back(w);
+    const auto n = std::min(K, static_cast<std::size_t>(at("/tests/cycles_run", i)));
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t ik = i * K + k;
+      CycleRecord cr;
+      cr.qMax = at("/cycles/q_max", ik);
+      cr.qMin = at("/cycles/q_min", ik);
+      cr.pAtQMax = at("/cycles/p_at_qmax", ik);
+      cr.pAtQMin = at("/cycles/p_at_qmin", ik);
+      cr.pEnd = at("/cycles/p_end", ik);
+      cr.strainMax = at("/cycles/strain_max", ik);
+      cr.strainMin = at("/cycles/strain_min", ik);
+      x.cycles.push_back(cr);
+      x.delta.push_back(at("/cycles/delta", ik));
+    }
+    r.tests.push_back(std::move(tr));
+  }
+  return r;
+}
+
+std::vector<RealizationResult> StoreReader::realizations() const {
+  std::vector<RealizationResult> out;
+  for (std::size_t t = 0; t < layout().tasks; ++t) out.push_back(realization(t));
+  return out;
+}
+
+std::vector<std::string> StoreReader::datasets() const {
+  std::vector<std::string> out;
+  for (const auto& [name, id] : impl_->datasets) out.push_back(name);
+  return out;
+}
+
+std::vector<double> StoreReader::numeric(const std::string& dataset, std::vector<std::size_t>* dimsOut) const {
+  if (dimsOut) {
+    dimsOut->clear();
+    for (hsize_t d : h5::extent(impl_->ds(dataset))) dimsOut->push_back(static_cast<std::size_t>(d));
+  }
+  return impl_->num(dataset);
+}
+
+std::vector<std::string> StoreReader::strings(const std::string& dataset) const { return impl_->str(dataset); }
+
+std::vector<unsigned char> StoreReader::raw(const std::string& dataset) const {
+  const hid_t id = impl_->ds(dataset);
+  const h5::Id t = h5::type(h5::check(H5Dget_type(id), "get the type of " + dataset));
+  hsize_t n = 1;
+  for (hsize_t d : h5::extent(id)) n *= d;
+  std::vector<unsigned char> v(n * H5Tget_size(t.get()));
+  if (n) h5::checkStatus(H5Dread(id, t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + dataset);
+  return v;
+}
+
+}  // namespace sgf

@@ -1,0 +1,79 @@
+#pragma once
+// The MPI sample farm (issue 7). Every rank of MPI_COMM_WORLD calls runFarm(). Rank 0 is the master
+// and also computes: between slices of its own task (Task::advance(sliceSteps)) it serves the workers
+// with non-blocking probes, handing out tasks longest-expected-first. Every rank writes its own tasks'
+// rows into the store independently (a fixed slot per task); nothing is collective per task.
+//
+// Waiting never spins a core: a rank without work polls (MPI_Iprobe) with sleeps growing from 1 ms
+// to 20 ms after a brief yield phase. A worker holds one task ahead (prefetch) while the queue is long,
+// so the master's unsplittable slices (a consolidation) do not stall it; near the end it holds only one.
+//
+// Resume: done tasks are skipped; failed tasks stay failed unless retryFailed. A task with a checkpoint
+// (`<store>.checkpoints/task-<i>.bin`, written every spec.checkpoint.interval seconds of its wall time)
+// restarts from it through the factory.
+//
+// Interruption: SIGTERM or SIGUSR1 (the job scripts' time-limit handler) sets a flag that every rank
+// checks between slices; the master spreads it, each rank checkpoints its running task, and runFarm
+// returns with `interrupted` set (exit 0, "interrupted, resume with the same command").
+//
+// Test hooks (environment, every rank counts for itself; the process raises SIGKILL on itself):
+//   SGF_TEST_KILL_AFTER_TASKS=k     after its k-th task is completely written
+//   SGF_TEST_KILL_DURING_WRITE=k    in its k-th task write, after the results, before outcome/status
+//   SGF_TEST_KILL_MID_TASK=s        once a task has run s steps (slices × slice size): checkpoint, kill
+//   SGF_TEST_INTERRUPT_AFTER_TASKS=k  raise SIGUSR1 on itself after its k-th task (the clean path)
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "Campaign.h"
+#include "Plan.h"
+#include "Task.h"
+
+namespace sgf {
+
+struct FarmOptions {
+  std::uint64_t sliceSteps = 200;   // steps per Task::advance between two serves
+  bool retryFailed = false;         // rerun tasks the store records as failed
+  bool progress = true;             // rank 0's progress lines on stderr
+  double progressInterval = 30;     // [s] between plain progress lines (not a terminal)
+  int prefetch = 1;                 // tasks a worker holds beyond the one it runs (while the queue is long)
+  CostModel cost;                   // empty: the plan's estimate
+};
+
+struct FarmSummary {
+  std::size_t total = 0, done = 0, failed = 0, pending = 0;  // the store's task table after the run
+  std::size_t ranThisRun = 0;       // tasks finished (done or failed) by this run
+  bool interrupted = false;
+  int ranks = 1;
+  double wallSeconds = 0;           // of runFarm on rank 0 (store creation, opening and closing included)
+  double loopSeconds = 0;           // of the run loop alone on rank 0 (from the first to the last task)
+  double computeSeconds = 0;        // Task::advance and the factory, summed over ranks
+  double writeSeconds = 0;          // store writes, summed over ranks
+};
+
+/// Collective over MPI_COMM_WORLD (MPI initialised). Creates the store (or resumes it), runs every
+/// task still to run and closes the store. Throws Error(BadInput) (identically on every rank, nothing
+/// written) for a store that does not fit the campaign, Error(Runtime) for an unwritable store path;
+/// a failure inside the run loop aborts the job (MPI_Abort, exit 1): the resume finishes it.
+FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const FarmOptions& options);
+
+/// runFarm with rank 0's closing message; the exit code (0 also when interrupted).
+int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const FarmOptions& options);
+
+struct RunRequest {
+  std::string campaignFile, output;
+  FarmOptions farm;
+};
+
+/// Everything `sgf-mc CAMPAIGN.yaml` does after parsing: MPI_Init … MPI_Finalize, the campaign and
+/// its store validated on every rank with one agreed outcome (bad input: exit 2 everywhere, nothing
+/// written), the plan on rank 0's stdout, then runCampaign with the factory `makeFactory` returns
+/// (called on every rank before anything is written, so a factory that cannot be made writes nothing).
+int runCampaignCommand(const RunRequest& request, const std::function<TaskFactory()>& makeFactory);
+
+/// Installs the SIGTERM/SIGUSR1 handlers (runFarm does it); interruptRequested() reads the flag.
+void installInterruptHandlers();
+bool interruptRequested();
+void clearInterrupt();
+
+}  // namespace sgf

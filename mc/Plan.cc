@@ -1,0 +1,78 @@
+#include "Plan.h"
+
+#include <algorithm>
+
+#include "BuildInfo.h"
+#include "CampaignPlan.h"
+#include "RandomStream.h"
+
+namespace sgf {
+
+std::size_t taskIndex(const CampaignSpec& spec, std::size_t covIndex, std::int64_t realization) {
+  return covIndex * static_cast<std::size_t>(spec.sample.realizations) + static_cast<std::size_t>(realization);
+}
+
+FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
+  FarmPlan plan;
+  double uniform = 0;
+  if (!cost) {
+    const CampaignPlan p = planCampaign(spec);
+    uniform = p.particles * p.stepsPerCycle * p.typicalCycles * static_cast<double>(spec.test.csa.size());
+  }
+  for (std::size_t c = 0; c < spec.sample.cov.size(); ++c) {
+    const double cov = spec.sample.cov[c].seedKey();
+    for (std::int64_t r = 0; r < spec.sample.realizations; ++r) {
+      PlannedTask t;
+      t.key.index = taskIndex(spec, c, r);
+      t.key.covIndex = c;
+      t.key.realization = r;
+      t.cov = cov;
+      const auto ru = static_cast<std::uint64_t>(r);
+      t.seedPsd = streamSeed(spec.seed, stream::kPsd, cov, ru);
+      t.seedRadii = streamSeed(spec.seed, stream::kRadii, cov, ru);
+      t.seedPlacement = streamSeed(spec.seed, stream::kPlacement, cov, ru);
+      t.expectedCost = cost ? cost(spec, t.key) : uniform;
+      plan.tasks.push_back(t);
+    }
+  }
+  plan.order.resize(plan.tasks.size());
+  for (std::size_t i = 0; i < plan.order.size(); ++i) plan.order[i] = i;
+  std::stable_sort(plan.order.begin(), plan.order.end(), [&](std::size_t a, std::size_t b) {
+    return plan.tasks[a].expectedCost > plan.tasks[b].expectedCost;
+  });
+  return plan;
+}
+
+StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const FarmPlan& plan) {
+  StoreCreateInfo info;
+  info.layout = storeLayout(spec);
+  info.campaignYaml = spec.sourceText;
+  info.campaignName = spec.name;
+  info.version = SGF_VERSION;
+  info.gitRevision = SGF_GIT_REVISION;
+  info.nuCriterion = spec.test.nuCriterion;
+  const std::size_t S = spec.material.sieveSize.size();
+  for (const CovLevel& level : spec.sample.cov) {
+    info.cov.push_back(level.value);
+    std::vector<double> perSieve(S);
+    for (std::size_t s = 0; s < S; ++s) perSieve[s] = level.at(s);
+    info.covPerSieve.push_back(perSieve);
+  }
+  info.csa = spec.test.csa;
+  info.sieveSize = spec.material.sieveSize;
+  info.targetPercentFiner = spec.material.percentFiner;
+  for (const PlannedTask& t : plan.tasks) {
+    StorePlanRow row;
+    row.covIndex = t.key.covIndex;
+    row.realization = t.key.realization;
+    row.cov = t.cov;
+    row.seedPsd = t.seedPsd;
+    row.seedRadii = t.seedRadii;
+    row.seedPlacement = t.seedPlacement;
+    row.expectedCost = t.expectedCost;
+    info.rows.push_back(row);
+  }
+  return info;
+}
+
+}  // namespace sgf

@@ -1,0 +1,174 @@
+#include "RealizationRun.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "BinaryStream.h"
+#include "CampaignPlan.h"
+#include "Consolidation.h"
+#include "Error.h"
+#include "ParticleSizeDistribution.h"
+#include "SampleGenerator.h"
+
+namespace sgf {
+
+namespace {
+
+constexpr std::uint64_t kRunMagic = 0x31304e5552474753ull;  // "SGGRUN01"
+
+bool recoverable(const Error& e) { return e.kind() == ErrorKind::Numerical || e.kind() == ErrorKind::Physical; }
+
+std::vector<double> covPerSieve(const CampaignSpec& spec, std::size_t covIndex) {
+  const CovLevel& level = spec.sample.cov.at(covIndex);
+  std::vector<double> cov(spec.material.sieveSize.size());
+  for (std::size_t i = 0; i < cov.size(); ++i) cov[i] = level.at(i);
+  return cov;
+}
+
+}  // namespace
+
+RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key) : spec_(spec), key_(key) {
+  result_.covIndex = key.covIndex;
+  result_.realization = key.realization;
+  result_.cov = spec.sample.cov.at(key.covIndex).seedKey();
+}
+
+RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key, std::istream& in)
+    : spec_(spec), key_(key) {
+  using namespace binary;
+  std::uint64_t magic = 0;
+  get(in, magic);
+  if (magic != kRunMagic) throw Error(ErrorKind::Runtime, "not an sgf-mc task checkpoint (bad magic)");
+  get(in, phase_);
+  get(in, testIndex_);
+  result_ = loadResult(in);
+  bool haveConsolidated = false, haveTest = false;
+  get(in, haveConsolidated);
+  if (haveConsolidated) consolidated_.emplace(Engine::load(in));
+  get(in, haveTest);
+  if (haveTest) {
+    engine_.emplace(Engine::load(in));
+    test_ = std::make_unique<CyclicTriaxialTest>(*engine_, in);
+  }
+}
+
+void RealizationRun::save(std::ostream& out) const {
+  using namespace binary;
+  put(out, kRunMagic);
+  put(out, phase_);
+  put(out, testIndex_);
+  saveResult(out, result_);
+  put(out, consolidated_.has_value());
+  if (consolidated_) consolidated_->save(out);
+  const bool haveTest = test_ != nullptr;
+  put(out, haveTest);
+  if (haveTest) {
+    engine_->save(out);
+    test_->save(out);
+  }
+  if (!out) throw Error(ErrorKind::Runtime, "writing the task checkpoint failed");
+}
+
+double RealizationRun::expectedCost() const {
+  const CampaignPlan plan = planCampaign(spec_);
+  return plan.particles * plan.stepsPerCycle * plan.typicalCycles * static_cast<double>(spec_.test.csa.size());
+}
+
+void RealizationRun::prepareSample() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::uint64_t seed = spec_.seed;
+  const double cov = result_.cov;
+  const auto r = static_cast<std::uint64_t>(key_.realization);
+  const ParticleSizeDistribution target = targetPsd(spec_);
+  const PerturbedPsd perturbed = perturb(target, covPerSieve(spec_, key_.covIndex), RandomStream(seed, stream::kPsd, cov, r));
+  result_.targetPercentFiner = perturbed.psd.percentFiner();
+  result_.repairs = perturbed.repairs;
+  const SampleGenerator generator(perturbed.psd, sampleSpec(spec_));
+  const Sample sample = generator.generate(RandomStream(seed, stream::kRadii, cov, r),
+                                           RandomStream(seed, stream::kPlacement, cov, r));
+  result_.particles = sample.count;
+  result_.scaleFactor = sample.scaleFactor;
+  result_.cloudEdge = sample.cloudEdge;
+  result_.byMass = sample.byMass;
+  result_.byNumber = sample.byNumber;
+
+  const ContactParams law = contactParams(spec_);
+  Engine engine(sample.cell(), engineSettings(spec_), law);
+  for (std::size_t i = 0; i < sample.count; ++i) engine.addParticle(sample.position[i], sample.radius[i], i);
+  result_.consolidation = consolidate(engine, law, consolidationOptions(spec_));
+  result_.steps += result_.consolidation.steps;
+  consolidated_.emplace(std::move(engine));
+  result_.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
+void RealizationRun::startTest() {
+  const CampaignPlan plan = planCampaign(spec_);
+  TestRecord record;
+  record.amplitude = spec_.test.csa.at(testIndex_);
+  engine_.emplace(*consolidated_);
+  // Time scaling (the plan's resolution of it): a test frequency, or a test density with its time step.
+  record.frequency = plan.frequency;
+  record.density = plan.testDensity;
+  if (record.density != engine_->settings().density) engine_->setDensity(record.density);
+  CyclicTestOptions o = cyclicTestOptions(spec_, record.amplitude);
+  o.frequency = record.frequency;
+  o.grainDiameter = plan.d50;
+  if (spec_.outputs.historyPerCycle > 0)
+    o.historyEvery = std::max<std::uint64_t>(
+        1, static_cast<std::uint64_t>(1.0 / (record.frequency * engine_->timeStep() * spec_.outputs.historyPerCycle)));
+  result_.tests.push_back(record);
+  test_ = std::make_unique<CyclicTriaxialTest>(*engine_, o);
+}
+
+void RealizationRun::finishTest(const std::string& failure) {
+  TestRecord& record = result_.tests.back();
+  record.result = test_->result();
+  record.failure = failure;
+  result_.steps += record.result.steps;
+  result_.wallSeconds += record.result.wallSeconds;
+  test_.reset();
+  engine_.reset();
+  if (++testIndex_ >= spec_.test.csa.size()) {
+    phase_ = Phase::Done;
+    consolidated_.reset();
+  }
+}
+
+bool RealizationRun::advance(std::uint64_t maxSteps) {
+  if (phase_ == Phase::Sample) {
+    try {
+      prepareSample();
+      phase_ = spec_.test.csa.empty() ? Phase::Done : Phase::Testing;
+    } catch (const Error& e) {
+      if (!recoverable(e)) throw;
+      result_.failure = e.what();
+      phase_ = Phase::Done;
+    }
+    return phase_ == Phase::Done;
+  }
+  std::uint64_t budget = maxSteps;
+  while (phase_ == Phase::Testing && budget > 0) {
+    if (!test_) startTest();
+    const std::uint64_t before = engine_->stepCount();
+    try {
+      if (test_->advance(budget)) finishTest("");
+    } catch (const Error& e) {
+      if (!recoverable(e)) throw;
+      finishTest(e.what());
+      continue;
+    }
+    if (engine_) budget -= std::min(budget, engine_->stepCount() - before);
+    else budget = 0;  // a slice ends with the test it finished
+  }
+  return phase_ == Phase::Done;
+}
+
+TaskFactory demTaskFactory() {
+  return [](const CampaignSpec& spec, const TaskKey& key, std::istream* checkpoint) -> std::unique_ptr<Task> {
+    if (checkpoint) return std::make_unique<RealizationRun>(spec, key, *checkpoint);
+    return std::make_unique<RealizationRun>(spec, key);
+  };
+}
+
+}  // namespace sgf

@@ -1,0 +1,49 @@
+#pragma once
+// The DEM task of the farm: one realization of one COV level, from its seeds to every CSA's result.
+//   sample:  perturbed PSD (stream "psd"), sizes ("radii"), gas-like cloud ("placement")
+//   consolidation to σ0 and e0 (one slice: it cannot be split)
+//   tests:   each CSA on a copy of the consolidated sample, in slices, checkpointable mid-test
+// Numerical or physical failures are recorded (the realization's, or one test's) and never thrown.
+#include <memory>
+#include <optional>
+
+#include "CyclicTriaxialTest.h"
+#include "Engine.h"
+#include "Task.h"
+
+namespace sgf {
+
+class RealizationRun final : public Task {
+public:
+  RealizationRun(const CampaignSpec& spec, const TaskKey& key);
+  /// Resumes from a checkpoint written by save().
+  RealizationRun(const CampaignSpec& spec, const TaskKey& key, std::istream& checkpoint);
+
+  bool advance(std::uint64_t maxSteps) override;
+  void save(std::ostream& out) const override;
+  const RealizationResult& result() const override { return result_; }
+  double expectedCost() const override;
+
+  /// The consolidated engine (after the first slice), e.g. to export the packing.
+  const Engine* consolidated() const { return consolidated_ ? &*consolidated_ : nullptr; }
+
+private:
+  enum class Phase : int { Sample = 0, Testing = 1, Done = 2 };
+  void prepareSample();
+  void startTest();
+  void finishTest(const std::string& failure);
+
+  const CampaignSpec& spec_;
+  TaskKey key_;
+  Phase phase_ = Phase::Sample;
+  std::size_t testIndex_ = 0;
+  std::optional<Engine> consolidated_;
+  std::optional<Engine> engine_;                 // the copy under test
+  std::unique_ptr<CyclicTriaxialTest> test_;
+  RealizationResult result_;
+};
+
+/// The factory the farm uses for real campaigns.
+TaskFactory demTaskFactory();
+
+}  // namespace sgf

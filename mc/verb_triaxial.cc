@@ -1,0 +1,178 @@
+// sgf-mc triaxial FILE.yaml: one sample of a campaign through generation, consolidation and every CSA,
+// for calibration and debugging; --json for machines, --plot DIR for q–ε loops and p decay (gnuplot).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "Campaign.h"
+#include "DegradationFit.h"
+#include "Error.h"
+#include "PackingText.h"
+#include "RealizationRun.h"
+#include "Verbs.h"
+
+namespace sgf::cli {
+
+namespace {
+
+struct TriaxialOptions {
+  std::string file, output, plotDir, packing;
+  std::size_t covIndex = 0;
+  std::int64_t realization = 0;
+  bool json = false;
+};
+
+double nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+// NaN for "not met" in JSON would be invalid: null instead.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void plot(const std::string& dir, const TestRecord& t, std::size_t index) {
+  std::filesystem::create_directories(dir);
+  const std::string stem = dir + "/test-" + std::to_string(index + 1);
+  {
+    std::ofstream h(stem + "-history.csv");
+    h << "t_s,strain_zz,q_Pa,p_Pa,coordination\n";
+    for (const auto& s : t.result.history) h << s.time << ',' << s.strainZZ << ',' << s.q << ',' << s.p << ',' << s.coordination << '\n';
+    std::ofstream c(stem + "-cycles.csv");
+    c << "cycle,qmax_Pa,qmin_Pa,p_at_qmax_Pa,p_end_Pa,delta\n";
+    for (std::size_t k = 0; k < t.result.cycles.size(); ++k) {
+      const auto& r = t.result.cycles[k];
+      c << k + 1 << ',' << r.qMax << ',' << r.qMin << ',' << r.pAtQMax << ',' << r.pEnd << ',' << t.result.delta[k] << '\n';
+    }
+  }
+  std::ofstream g(stem + ".gp");
+  g << "set datafile separator ','\nset terminal pngcairo size 1200,500 font ',10'\n"
+    << "set output '" << stem << ".png'\nset multiplot layout 1,2 title 'CSA " << 100 * t.amplitude
+    << " %: N_U = " << t.result.byDegradation.cycles << (t.result.byDegradation.met ? "" : " (censored)") << "'\n"
+    << "set xlabel 'axial strain {/Symbol e}_{zz} [%]'\nset ylabel 'q [kPa]'\nset grid\n"
+    << "plot '" << stem << "-history.csv' every ::1 using ($2*100):($3/1000) with lines lw 1 title 'q–{/Symbol e} loops'\n"
+    << "set xlabel 'cycle'\nset ylabel 'stress [kPa]'\n"
+    << "plot '" << stem << "-cycles.csv' every ::1 using 1:($2/1000) with linespoints title 'q_{max}', "
+    << "'' every ::1 using 1:($5/1000) with linespoints title 'p at cycle end'\nunset multiplot\n";
+  g.close();
+  const std::string cmd = "gnuplot '" + stem + ".gp' 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) std::cerr << "sgf-mc: gnuplot failed for " << stem << ".gp (is gnuplot-nox installed?)\n";
+}
+
+int runTriaxial(const TriaxialOptions& o) {
+  LoadOptions load;
+  load.outputOverride = o.output;
+  const CampaignSpec spec = loadCampaign(o.file, load);
+  if (o.covIndex >= spec.sample.cov.size())
+    badInput(o.file + ": --cov-index " + std::to_string(o.covIndex) + " out of range; accepted: 0.." +
+             std::to_string(spec.sample.cov.size() - 1));
+  if (o.realization < 0 || o.realization >= spec.sample.realizations)
+    badInput(o.file + ": --realization out of range; accepted: 0.." + std::to_string(spec.sample.realizations - 1));
+  CampaignSpec run = spec;
+  if (!o.plotDir.empty() && run.outputs.historyPerCycle == 0) run.outputs.historyPerCycle = 200;
+
+  RealizationRun task(run, TaskKey{0, o.covIndex, o.realization});
+  task.advance(0);  // sample and consolidation
+  if (!o.packing.empty() && task.consolidated()) {
+    const Engine& e = *task.consolidated();
+    writePackingText(o.packing, Packing{e.cell().h(), e.particles().x, e.particles().radius});
+  }
+  while (!task.advance(1u << 16)) {
+  }
+  const RealizationResult& r = task.result();
+  if (!r.failure.empty()) {
+    std::cerr << "sgf-mc: triaxial: " << r.failure << "\n";
+    return 1;
+  }
+
+  nlohmann::json j;
+  const ConsolidationResult& c = r.consolidation;
+  j["n_particles"] = r.particles;
+  j["void_ratio"] = c.voidRatio;
+  j["p0_Pa"] = c.pressure;
+  j["friction_at_target_deg"] = c.frictionAtTargetDeg;
+  j["void_ratio_initial"] = c.voidRatioInitial;
+  j["re_servoed"] = c.reServoed;
+  j["Cu"] = r.byMass.cu;
+  j["Cu_by_number"] = r.byNumber.cu;
+  j["fines_percent"] = r.byMass.fines;
+  j["scale_factor"] = r.scaleFactor;
+  j["consolidation_steps"] = c.steps;
+  j["steps"] = r.steps;
+  j["wall_s"] = r.wallSeconds;
+  j["tests"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.tests.size(); ++k) {
+    const TestRecord& t = r.tests[k];
+    const CyclicTestResult& x = t.result;
+    nlohmann::json tj;
+    tj["csa"] = t.amplitude;
+    tj["N_U"] = x.byDegradation.cycles;
+    tj["N_U_censored"] = !x.byDegradation.met;
+    tj["N_U_p_criterion"] = x.byPressure.cycles;
+    tj["N_U_p_censored"] = !x.byPressure.met;
+    tj["N_U_interpolated"] = true;
+    tj["CSR"] = x.csr;
+    tj["liquefied"] = x.byDegradation.met;
+    tj["p0_Pa"] = x.p0;
+    std::vector<double> qmax, pend;
+    for (const auto& cyc : x.cycles) {
+      qmax.push_back(cyc.qMax);
+      pend.push_back(cyc.pEnd);
+    }
+    tj["qmax_per_cycle_Pa"] = qmax;
+    tj["p_end_of_cycle_Pa"] = pend;
+    tj["delta_per_cycle"] = x.delta;
+    const ThetaFit theta = x.byDegradation.met ? fitTheta(x.delta, x.byDegradation.cycles, run.test.deltaF) : ThetaFit{};
+    tj["theta"] = theta.points > 0 ? number(theta.theta) : nlohmann::json(nullptr);
+    tj["theta_identifiable"] = theta.identifiable;
+    tj["theta_rms_residual"] = theta.points > 0 ? number(theta.residual) : nlohmann::json(nullptr);
+    tj["frequency_Hz"] = t.frequency;
+    tj["density_kg_m3"] = t.density;
+    tj["inertial_number"] = x.inertialNumber;
+    tj["inertial_number_max"] = x.inertialNumberMax;
+    tj["volume_drift"] = x.volumeDrift;
+    tj["stop_reason"] = x.stopReason;
+    tj["warnings"] = x.warnings;
+    tj["failure"] = t.failure;
+    tj["steps"] = x.steps;
+    tj["wall_s"] = x.wallSeconds;
+    j["tests"].push_back(tj);
+    if (!o.plotDir.empty()) plot(o.plotDir, t, k);
+  }
+
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << spec.name << ": " << r.particles << " particles, e = " << c.voidRatio << ", p0 = " << c.pressure / 1e3
+            << " kPa (friction " << c.frictionAtTargetDeg << "° at e0), Cu = " << r.byMass.cu << " by mass, "
+            << r.byNumber.cu << " by number; " << r.wallSeconds << " s, " << r.steps << " steps\n";
+  std::cout << "  CSA [%]   N_U (a)   N_U_p (b)   CSR     theta   stop\n";
+  for (const auto& t : j["tests"]) {
+    std::printf("  %-8.3f  %-8.2f%s %-8.2f%s  %-6.3f  %-6s  %s\n", 100 * t["csa"].get<double>(), t["N_U"].get<double>(),
+                t["N_U_censored"].get<bool>() ? "+" : " ", t["N_U_p_criterion"].get<double>(),
+                t["N_U_p_censored"].get<bool>() ? "+" : " ", t["CSR"].get<double>(),
+                t["theta"].is_null() ? "-" : std::to_string(t["theta"].get<double>()).substr(0, 5).c_str(),
+                t["stop_reason"].get<std::string>().c_str());
+  }
+  std::cout << "  (+: censored at the cycles run; N_U by criterion (a) δ ≤ δ_f, interpolated between cycles)\n";
+  (void)nan;
+  return 0;
+}
+
+}  // namespace
+
+Action addTriaxialVerb(CLI::App& app) {
+  auto* sub = app.add_subcommand("triaxial", "One sample of a campaign: generate, consolidate, test every CSA");
+  auto o = std::make_shared<TriaxialOptions>();
+  sub->add_option("campaign", o->file, "campaign file")->required();
+  sub->add_option("--cov-index", o->covIndex, "which COV level of the campaign (0-based)")->capture_default_str();
+  sub->add_option("--realization", o->realization, "which realization (0-based)")->capture_default_str();
+  sub->add_option("--output", o->output, "store path override (unused: triaxial writes no store)");
+  sub->add_option("--plot", o->plotDir, "write histories, per-cycle tables and q–ε / p plots (PNG) here");
+  sub->add_option("--export-packing", o->packing, "write the consolidated packing (text) here");
+  sub->add_flag("--json", o->json, "print the result as JSON");
+  return [o] { return runTriaxial(*o); };
+}
+
+}  // namespace sgf::cli

@@ -1,0 +1,49 @@
+# mc: the farm (plan, store through the farm, scheduling, kill/resume) with fake tasks.
+add_library(sgf_mc_fake STATIC FakeTask.cc)
+target_link_libraries(sgf_mc_fake PUBLIC sgf_mc)
+target_include_directories(sgf_mc_fake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Where the tests find the binaries they run (FarmTestSupport.h).
+target_compile_definitions(sgf_mc_fake PUBLIC SGF_FAKE_BINARY="$<TARGET_FILE:sgf-mc-fake>"
+                           SGF_MC_BINARY="$<TARGET_FILE:sgf-mc>" SGF_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+
+# The run verb with fake tasks (the same farm, store and messages).
+add_executable(sgf-mc-fake fake_farm.cc)
+target_link_libraries(sgf-mc-fake PRIVATE sgf_mc_fake)
+
+set(SGF_MC_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+sgf_unit_test(test_mc_plan SOURCES test_plan.cc LIBS sgf_mc_fake LABELS unit)
+
+sgf_unit_test(test_mc_store SOURCES test_store.cc LIBS sgf_mc_fake LABELS unit)
+
+# Spawns sgf-mc-fake under mpiexec -n 1..3 (and the real sgf-mc for `status`).
+add_executable(test_mc_farm test_farm.cc)
+target_link_libraries(test_mc_farm PRIVATE sgf_mc_fake GTest::gtest GTest::gtest_main)
+add_dependencies(test_mc_farm sgf-mc sgf-mc-fake)
+gtest_discover_tests(test_mc_farm PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
+                     DISCOVERY_TIMEOUT 30)
+
+# In-process farm under mpiexec at fixed rank counts.
+add_executable(test_mc_farm_mpi test_farm_mpi.cc)
+target_link_libraries(test_mc_farm_mpi PRIVATE sgf_mc_fake GTest::gtest)
+add_dependencies(test_mc_store sgf-mc-fake)
+foreach(n 2 3)
+  add_test(NAME test_mc_farm_mpi_${n}
+           COMMAND ${MPIEXEC_EXECUTABLE} -n ${n} --oversubscribe --mca mpi_yield_when_idle 1
+                   $<TARGET_FILE:test_mc_farm_mpi>)
+  set_tests_properties(test_mc_farm_mpi_${n} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 300
+                       ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+endforeach()
+
+# h5py reads a store (N_U and campaign_yaml).
+add_test(NAME test_mc_h5py_reads_store
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/h5py_reads_store.py $<TARGET_FILE:sgf-mc-fake>)
+set_tests_properties(test_mc_h5py_reads_store PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# jobs/slurm/campaign.sbatch on a single-node Slurm started by the test (skipped, loudly, without
+# slurm-wlm and munge: exit 77).
+add_test(NAME test_mc_slurm_job
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:sgf-mc-fake> $<TARGET_FILE:sgf-mc>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_mc_slurm_job PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 PROCESSORS 2
+                     ENVIRONMENT "${SGF_MC_ROOT_ENV}")

@@ -1,0 +1,131 @@
+#pragma once
+// Helpers of the farm tests: temporary folders, the fake campaign, running sgf-mc-fake (under mpiexec
+// or alone) with an environment, snapshots of a folder, and store comparisons dataset by dataset.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "Store.h"
+
+namespace sgf::test {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    const char* base = std::getenv("TMPDIR");
+    std::string pattern = std::string(base && *base ? base : "/tmp") + "/sgf-mc-XXXXXX";
+    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    files[rel] = e.is_regular_file() ? readText(e.path().string()) : std::string("<dir>");
+  }
+  return files;
+}
+
+inline std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// The fake campaign of the farm tests: 3 COV levels × 4 realizations = 12 tasks, 2 CSAs, cap 12.
+inline std::string fakeCampaign(std::uint64_t seed = 7) {
+  return "schema: 1\n"
+         "campaign: {name: fake, seed: " + std::to_string(seed) + "}\n"
+         "sample: {cov: [0, 0.05, 0.1], realizations: 4, particles: 100}\n"
+         "test: {csa_percent: [0.1, 0.2], max_cycles: 12}\n"
+         "checkpoint: {interval_s: 0}\n";
+}
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+/// Runs `env BINARY args` (ranks > 0: under mpiexec -n ranks --oversubscribe) in `cwd`.
+inline RunResult runFake(const fs::path& cwd, int ranks, const std::string& args, const std::string& env = "",
+                         const std::string& binary = SGF_FAKE_BINARY) {
+  const std::string capture = cwd.string() + ".capture";
+  std::string launcher;
+  if (ranks > 0)
+    launcher = quote(SGF_MPIEXEC) + " -n " + std::to_string(ranks) + " --oversubscribe --mca mpi_yield_when_idle 1";
+  const std::string cmd = "cd " + quote(cwd.string()) +
+                          " && env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + env + " timeout 300 " +
+                          launcher + " " + quote(binary) + " " + args + " > " + quote(capture + ".out") + " 2> " +
+                          quote(capture + ".err") + " < /dev/null";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = readText(capture + ".out");
+  r.err = readText(capture + ".err");
+  std::error_code ec;
+  fs::remove(capture + ".out", ec);
+  fs::remove(capture + ".err", ec);
+  return r;
+}
+
+/// Datasets that hold wall-clock times or the rank count: they may differ between equal runs.
+inline bool timingDataset(const std::string& name) {
+  return name == "/tasks/wall_seconds" || name == "/tests/wall_seconds" || name == "/run/ranks";
+}
+
+/// The names of the result datasets whose bytes differ between two stores ("" when equal).
+inline std::string storeDifferences(const std::string& a, const std::string& b) {
+  const StoreReader ra(a), rb(b);
+  std::string diff;
+  if (ra.info().campaignYaml != rb.info().campaignYaml) diff += " campaign_yaml";
+  if (ra.datasets() != rb.datasets()) return diff + " <dataset lists differ>";
+  for (const std::string& name : ra.datasets()) {
+    if (timingDataset(name)) continue;
+    if (ra.raw(name) != rb.raw(name)) diff += " " + name;
+  }
+  return diff;
+}
+
+inline std::size_t countOf(const std::vector<TaskStatus>& v, TaskStatus s) {
+  std::size_t n = 0;
+  for (TaskStatus x : v) n += x == s;
+  return n;
+}
+
+}  // namespace sgf::test

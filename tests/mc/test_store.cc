@@ -1,0 +1,244 @@
+// The store without MPI: created atomically with every dataset at its final size, a task's rows
+// written and read back as the task produced them, reopened after a kill -9 of its writer, accepted
+// by io/CampaignStoreCheck; and the atomic task checkpoints.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "Campaign.h"
+#include "CampaignStoreCheck.h"
+#include "Checkpoint.h"
+#include "Error.h"
+#include "FakeTask.h"
+#include "FarmTestSupport.h"
+#include "Plan.h"
+#include "Store.h"
+
+namespace sgf {
+namespace {
+
+struct Fixture {
+  test::TempDir dir;
+  std::string campaignFile = dir.write("fake.yaml", test::fakeCampaign());
+  CampaignSpec spec = loadCampaign(campaignFile, LoadOptions{dir.file("fake.h5")});
+  FarmPlan plan = makeFarmPlan(spec);
+};
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expectSameResult(const RealizationResult& a, const RealizationResult& b) {
+  EXPECT_EQ(a.covIndex, b.covIndex);
+  EXPECT_EQ(a.realization, b.realization);
+  EXPECT_TRUE(same(a.cov, b.cov));
+  EXPECT_EQ(a.targetPercentFiner, b.targetPercentFiner);
+  EXPECT_EQ(a.repairs.clampedBelow, b.repairs.clampedBelow);
+  EXPECT_EQ(a.repairs.clampedAbove, b.repairs.clampedAbove);
+  EXPECT_EQ(a.repairs.raised, b.repairs.raised);
+  EXPECT_EQ(a.particles, b.particles);
+  EXPECT_TRUE(same(a.scaleFactor, b.scaleFactor));
+  EXPECT_TRUE(same(a.cloudEdge, b.cloudEdge));
+  for (auto [g, h] : {std::pair{&a.byMass, &b.byMass}, std::pair{&a.byNumber, &b.byNumber}}) {
+    EXPECT_EQ(g->percentFiner, h->percentFiner);
+    EXPECT_TRUE(same(g->d10, h->d10) && same(g->d30, h->d30) && same(g->d50, h->d50) && same(g->d60, h->d60));
+    EXPECT_TRUE(same(g->cu, h->cu) && same(g->cc, h->cc) && same(g->fines, h->fines));
+  }
+  EXPECT_TRUE(same(a.consolidation.voidRatio, b.consolidation.voidRatio));
+  EXPECT_TRUE(same(a.consolidation.pressure, b.consolidation.pressure));
+  EXPECT_EQ(a.consolidation.frictionSteps, b.consolidation.frictionSteps);
+  EXPECT_EQ(a.consolidation.reServoed, b.consolidation.reServoed);
+  EXPECT_EQ(a.consolidation.steps, b.consolidation.steps);
+  EXPECT_EQ(a.failure, b.failure);
+  EXPECT_EQ(a.steps, b.steps);
+  ASSERT_EQ(a.tests.size(), b.tests.size());
+  for (std::size_t j = 0; j < a.tests.size(); ++j) {
+    const TestRecord &x = a.tests[j], &y = b.tests[j];
+    EXPECT_TRUE(same(x.amplitude, y.amplitude));
+    EXPECT_EQ(x.failure, y.failure);
+    EXPECT_EQ(x.result.byDegradation.met, y.result.byDegradation.met);
+    EXPECT_TRUE(same(x.result.byDegradation.cycles, y.result.byDegradation.cycles));
+    EXPECT_TRUE(same(x.result.byPressure.cycles, y.result.byPressure.cycles));
+    EXPECT_TRUE(same(x.result.csr, y.result.csr));
+    EXPECT_TRUE(same(x.result.p0, y.result.p0));
+    EXPECT_EQ(x.result.stopReason, y.result.stopReason);
+    EXPECT_EQ(x.result.warnings, y.result.warnings);
+    ASSERT_EQ(x.result.cycles.size(), y.result.cycles.size());
+    for (std::size_t k = 0; k < x.result.cycles.size(); ++k) {
+      EXPECT_TRUE(same(x.result.cycles[k].qMax, y.result.cycles[k].qMax));
+      EXPECT_TRUE(same(x.result.cycles[k].pEnd, y.result.cycles[k].pEnd));
+    }
+    EXPECT_EQ(x.result.delta, y.result.delta);
+  }
+}
+
+TEST(Store, CreatedAtItsFinalSizeAndAcceptedAsTheCampaignsOwn) {
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  EXPECT_FALSE(test::fs::exists(f.spec.storePath + ".creating"));
+  EXPECT_EQ(inspectStore(f.spec), StoreState::SameCampaign);
+  const StoreReader r(f.spec.storePath);
+  EXPECT_EQ(r.info().campaignYaml, f.spec.sourceText);
+  EXPECT_EQ(r.info().campaignName, "fake");
+  EXPECT_EQ(r.info().schemaVersion, kStoreSchemaVersion);
+  EXPECT_EQ(r.layout(), storeLayout(f.spec));
+  std::vector<std::size_t> dims;
+  const std::vector<double> qmax = r.numeric("/cycles/q_max", &dims);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{12, 2, 12}));
+  EXPECT_TRUE(std::all_of(qmax.begin(), qmax.end(), [](double v) { return std::isnan(v); }));
+  for (TaskStatus s : r.statuses()) EXPECT_EQ(s, TaskStatus::Pending);
+  const std::vector<double> seeds = r.numeric("/tasks/realization");
+  EXPECT_EQ(seeds[5], 1.0);
+}
+
+TEST(Store, ATaskReadsBackAsItWasProducedAndStatusComesLast) {
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  const test::FakeConfig config;
+  const RealizationResult produced = test::fakeResult(f.spec, f.plan.tasks[5].key, config);
+  {
+    StoreWriter w(f.spec.storePath, StoreAccess::Serial);
+    bool sawPending = false;
+    w.writeTask(5, produced, TaskStatus::Done, "", f.spec.test.nuCriterion, [&] {
+      sawPending = w.statuses()[5] == TaskStatus::Pending;  // results are in, the status is not yet
+    });
+    EXPECT_TRUE(sawPending);
+    w.close();
+  }
+  const StoreReader r(f.spec.storePath);
+  EXPECT_EQ(r.statuses()[5], TaskStatus::Done);
+  EXPECT_EQ(r.statuses()[4], TaskStatus::Pending);
+  expectSameResult(r.realization(5), produced);
+  // Outcomes: liquefied when criterion (a) is met, failed when the test failed.
+  const std::vector<double> outcome = r.numeric("/tests/outcome");
+  for (std::size_t j = 0; j < produced.tests.size(); ++j)
+    EXPECT_EQ(static_cast<int>(outcome[5 * 2 + j]), static_cast<int>(testOutcome(produced.tests[j], NuCriterion::Degradation)));
+  // Padding past cycles_run is NaN.
+  const std::vector<double> pEnd = r.numeric("/cycles/p_end");
+  const std::size_t n = produced.tests[0].result.cycles.size();
+  if (n < 12) {
+    EXPECT_TRUE(std::isnan(pEnd[5 * 24 + n]));
+  }
+}
+
+TEST(Store, AFailedTaskKeepsItsReasonAndFailsItsUnrunTests) {
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  RealizationResult partial;
+  partial.failure = "target void ratio 0.5 out of reach (e reached 0.61)";
+  {
+    StoreWriter w(f.spec.storePath, StoreAccess::Serial);
+    w.writeTask(3, partial, TaskStatus::Failed, partial.failure, NuCriterion::Degradation);
+  }
+  {
+    const StoreReader r(f.spec.storePath);  // (HDF5 opens a file read-only and read-write not at once)
+    EXPECT_EQ(r.statuses()[3], TaskStatus::Failed);
+    EXPECT_EQ(r.reasons()[3], partial.failure);
+    const std::vector<double> outcome = r.numeric("/tests/outcome");
+    EXPECT_EQ(outcome[6], 3.0);
+    EXPECT_EQ(outcome[7], 3.0);
+    EXPECT_EQ(r.strings("/tests/failure")[6], "not run: the realization failed");
+  }
+  // A long reason is cut to the fixed length on a character boundary.
+  {
+    StoreWriter w(f.spec.storePath, StoreAccess::Serial);
+    std::string longReason(300, 'x');
+    longReason.replace(254, 3, "\xc3\xa9\xc3");  // an é straddling byte 256
+    w.writeTask(4, partial, TaskStatus::Failed, longReason, NuCriterion::Degradation);
+  }
+  EXPECT_EQ(StoreReader(f.spec.storePath).reasons()[4].size(), 256u);
+}
+
+TEST(Store, ReopensAfterItsWriterWasKilled) {
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  const RealizationResult produced = test::fakeResult(f.spec, f.plan.tasks[0].key, test::FakeConfig{});
+  const pid_t child = ::fork();
+  if (child == 0) {
+    StoreWriter w(f.spec.storePath, StoreAccess::Serial);
+    w.writeTask(0, produced, TaskStatus::Done, "", NuCriterion::Degradation);
+    w.writeTask(1, produced, TaskStatus::Done, "", NuCriterion::Degradation, [] { ::raise(SIGKILL); });
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  // Readable, writable again, and the first task's rows are there; the second is still pending.
+  StoreWriter w(f.spec.storePath, StoreAccess::Serial);
+  EXPECT_EQ(w.statuses()[0], TaskStatus::Done);
+  EXPECT_EQ(w.statuses()[1], TaskStatus::Pending);
+  w.close();
+  EXPECT_EQ(inspectStore(f.spec), StoreState::SameCampaign);
+}
+
+TEST(Store, HoldsACampaignTextLargerThanACompactAttribute) {
+  test::TempDir dir;
+  std::string text = test::fakeCampaign();
+  for (int i = 0; i < 3000; ++i) text += "# a long comment line to make the campaign text larger than 64 KiB\n";
+  ASSERT_GT(text.size(), 65536u);
+  const std::string file = dir.write("big.yaml", text);
+  const CampaignSpec spec = loadCampaign(file, LoadOptions{dir.file("big.h5")});
+  createStore(spec.storePath, storeCreateInfo(spec, makeFarmPlan(spec)));
+  EXPECT_EQ(StoreReader(spec.storePath).info().campaignYaml, text);
+  EXPECT_EQ(inspectStore(spec), StoreState::SameCampaign);
+}
+
+TEST(Store, UncreatableStoreFailsNamingThePathAndLeavesNothing) {
+  Fixture f;
+  const std::string path = f.dir.file("no-such-folder/fake.h5");
+  try {
+    createStore(path, storeCreateInfo(f.spec, f.plan));
+    FAIL() << "created " << path;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Runtime);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(test::fs::exists(f.dir.file("no-such-folder")));
+}
+
+TEST(Store, ReaderRefusesWhatIsNoStore) {
+  test::TempDir dir;
+  const std::string junk = dir.write("junk.h5", "not hdf5");
+  EXPECT_THROW(StoreReader{junk}, Error);
+  try {
+    StoreReader r(dir.file("missing.h5"));
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+  }
+}
+
+TEST(Checkpoint, AtomicRoundTripGuardedByItsHeader) {
+  test::TempDir dir;
+  const std::string path = dir.file("task-3.bin");
+  const CheckpointHeader h{campaignFingerprint("campaign text"), 3, "0.1.0 abc"};
+  EXPECT_FALSE(readCheckpoint(path, h).found);
+  std::string payload(100000, '\0');
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<char>(i * 7);
+  writeCheckpoint(path, h, payload);
+  CheckpointRead r = readCheckpoint(path, h);
+  ASSERT_TRUE(r.valid) << r.problem;
+  EXPECT_EQ(r.payload, payload);
+  // No temporary left behind; another task, campaign or producer is refused.
+  EXPECT_EQ(test::snapshot(dir.path()).size(), 1u);
+  EXPECT_FALSE(readCheckpoint(path, {h.campaign, 4, h.producer}).valid);
+  EXPECT_FALSE(readCheckpoint(path, {h.campaign + 1, 3, h.producer}).valid);
+  EXPECT_FALSE(readCheckpoint(path, {h.campaign, 3, "0.2.0 def"}).valid);
+  // A flipped byte or a truncation is caught.
+  std::string bytes = test::readText(path);
+  bytes[bytes.size() - 10] ^= 1;
+  dir.write("task-3.bin", bytes);
+  r = readCheckpoint(path, h);
+  EXPECT_TRUE(r.found);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.problem, "checksum mismatch");
+  dir.write("task-3.bin", bytes.substr(0, 30));
+  EXPECT_FALSE(readCheckpoint(path, h).valid);
+  removeCheckpoint(path);
+  EXPECT_FALSE(test::fs::exists(path));
+  EXPECT_TRUE(removeDirectoryIfEmpty(dir.path().string()));
+}
+
+}  // namespace
+}  // namespace sgf
