@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev
   gnuplot-nox
   python3 python3-h5py python3-numpy
+  slurm-wlm munge               # the job-script test runs a single-node Slurm of its own
 )
 
 missing=()

@@ -21,7 +21,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 
 if [[ $mode == run ]]; then
-  mpirun -n 2 build/sgf-mc jobs/examples/quick.yaml
+  mpirun -n 2 build/sgf-mc jobs/examples/quick.yaml --output build/quick.h5
 else
   ctest --test-dir build --output-on-failure -j "$jobs" --timeout 1500
 fi

@@ -39,13 +39,17 @@ void rebuildContactList(ContactList& list, Particles& p, const PeriodicCell& cel
 
   const double rMax = n ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
   const double cutoffMax = 2 * rMax + skin;
+  // Bins at least one contact range wide in every direction, so partners are in the 27 neighbouring
+  // bins. With fewer than 3 bins along an axis the neighbours wrap onto the same bin under different
+  // image shifts, which are then different candidates (j, n): still exact, so a cell only has to be
+  // one contact range wide.
   int bins[3];
   for (int k = 0; k < 3; ++k) {
     bins[k] = static_cast<int>(std::floor(cell.width(k) / cutoffMax));
-    if (bins[k] < 3)
+    if (bins[k] < 1 || cell.width(k) <= 2 * rMax)
       throw Error(ErrorKind::BadInput,
                   "periodic cell too small for its particles: width " + std::to_string(cell.width(k)) +
-                      " m across axis " + std::to_string(k) + " holds fewer than 3 contact ranges of " +
+                      " m across axis " + std::to_string(k) + " is less than one contact range of " +
                       std::to_string(cutoffMax) + " m (2·r_max + skin); use more particles or a larger cell");
     bins[k] = std::min(bins[k], 1024);
   }

@@ -33,8 +33,8 @@ struct ContactList {
 };
 
 /// Wraps every particle into [0,1)³ and rebuilds the candidate list from a cell grid in reduced
-/// coordinates, keeping the history of surviving contacts. Throws if the cell is thinner than three
-/// grid cells of the largest cutoff in some direction (then a pair could meet two images).
+/// coordinates, keeping the history of surviving contacts. Throws if the cell is thinner than one
+/// contact range (2·r_max + skin) in some direction.
 void rebuildContactList(ContactList& list, Particles& p, const PeriodicCell& cell, double skin, bool rolling,
                         bool twisting);
 

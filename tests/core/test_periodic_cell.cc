@@ -155,10 +155,37 @@ TEST(ContactList, AffineFlowWithoutContactsLeavesFluctuationsZero) {
   }
 }
 
+TEST(ContactList, SmallCellsWithOneOrTwoBinsStillFindEveryContactAndImage) {
+  // 60 particles: the cell is 1–2 contact ranges wide, so partners meet through wrapped bins, and one
+  // pair can touch through two different images at once.
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    Engine e = test::densePacking(60, Mat3::Identity(), test::law(), seed);
+    Mat3 l = Mat3::Zero();
+    l(2, 2) = -3e-5 / e.timeStep();
+    l(0, 0) = l(1, 1) = 1.5e-5 / e.timeStep();
+    e.setVelocityGradient(l);
+    for (int k = 0; k < 600; ++k) {
+      e.step();
+      if (k % 50 == 0) {
+        std::size_t brute = 0;  // every overlapping (pair, image), counted by brute force
+        const auto& p = e.particles();
+        for (std::size_t i = 0; i < p.size(); ++i)
+          for (std::size_t j = i + 1; j < p.size(); ++j)
+            for (int x = -2; x <= 2; ++x)
+              for (int y = -2; y <= 2; ++y)
+                for (int z = -2; z <= 2; ++z)
+                  if ((p.x[j] + e.cell().h() * Vec3(x, y, z) - p.x[i]).norm() < p.radius[i] + p.radius[j]) ++brute;
+        ASSERT_EQ(e.contactCount(), brute) << "seed " << seed << " step " << k;
+      }
+    }
+    EXPECT_LT(e.cell().width(0) / e.contactList().cutoffMax, 3.0);
+  }
+}
+
 TEST(ContactList, RefusesACellTooSmallForItsParticles) {
-  Engine e(PeriodicCell::cube(5e-4), test::settings(), test::law());
-  e.addParticle(Vec3(1e-4, 1e-4, 1e-4), 1e-4, 1);
-  e.addParticle(Vec3(3e-4, 3e-4, 3e-4), 1e-4, 2);
+  Engine e(PeriodicCell::cube(1.9e-4), test::settings(), test::law());
+  e.addParticle(Vec3(0.5e-4, 0.5e-4, 0.5e-4), 1e-4, 1);
+  e.addParticle(Vec3(1.5e-4, 1.5e-4, 1.5e-4), 0.3e-4, 2);
   try {
     e.prepare();
     FAIL() << "expected an error";
