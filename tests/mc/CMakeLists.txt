@@ -47,3 +47,15 @@ add_test(NAME test_mc_slurm_job
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_mc_slurm_job PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 PROCESSORS 2
                      ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# The real DEM task on small Ottawa F65 samples.
+sgf_unit_test(test_mc_realization SOURCES test_realization.cc LIBS sgf_mc LABELS unit)
+
+# `sgf-mc triaxial` on an unreachable e0: exit code 1 and a message naming e0 and the e reached.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unreachable_e0.yaml
+     "schema: 1\ncampaign: {name: unreachable}\nmaterial: {file: ottawa_f65}\n"
+     "sample: {cov: [0], realizations: 1, particles: 300}\nconsolidation: {e0: 0.45}\ntest: {csa_percent: [0.2]}\n")
+add_test(NAME test_mc_triaxial_unreachable_e0
+         COMMAND sh -c "$<TARGET_FILE:sgf-mc> triaxial ${CMAKE_CURRENT_BINARY_DIR}/unreachable_e0.yaml; echo rc=$?")
+set_tests_properties(test_mc_triaxial_unreachable_e0 PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "e0 = 0.45 is out of reach: e = 0\\.[0-9]+ at zero friction.*rc=1")

@@ -1,0 +1,46 @@
+// The DEM task end to end on Ottawa F65 (issue 4): the campaign's own sample generation and
+// consolidation reach σ0 and e0; an unreachable e0 fails the realization with both void ratios named.
+#include <gtest/gtest.h>
+
+#include "Campaign.h"
+#include "RealizationRun.h"
+
+namespace sgf {
+namespace {
+
+CampaignSpec ottawa(double sigma0kPa, double e0, int particles = 1000) {
+  const std::string text = "schema: 1\ncampaign: {name: ottawa, seed: 3}\nmaterial: {file: ottawa_f65}\n"
+                           "sample: {cov: [0], realizations: 1, particles: " + std::to_string(particles) + "}\n"
+                           "consolidation: {sigma0_kPa: " + std::to_string(sigma0kPa) + ", e0: " + std::to_string(e0) + "}\n"
+                           "test: {csa_percent: [0.2]}\n";
+  return parseCampaign("ottawa.yaml", text);
+}
+
+TEST(Realization, OttawaF65ConsolidatesToSigma0AndE0At100And200kPa) {
+  for (const double sigma0 : {100.0, 200.0}) {
+    const CampaignSpec spec = ottawa(sigma0, 0.608);
+    RealizationRun run(spec, TaskKey{0, 0, 0});
+    run.advance(0);  // the first slice: sample and consolidation
+    const RealizationResult& r = run.result();
+    ASSERT_TRUE(r.failure.empty()) << r.failure;
+    EXPECT_EQ(r.particles, 1000u);
+    EXPECT_NEAR(r.consolidation.pressure, sigma0 * 1e3, 0.01 * sigma0 * 1e3) << sigma0;
+    EXPECT_NEAR(r.consolidation.voidRatio, 0.608, 0.002) << sigma0;
+    EXPECT_NEAR(r.byMass.cu, 1.49, 0.1);  // the generated grading follows the curve
+    ASSERT_NE(run.consolidated(), nullptr);
+    EXPECT_NEAR(run.consolidated()->voidRatio(), r.consolidation.voidRatio, 1e-12);
+  }
+}
+
+TEST(Realization, UnreachableVoidRatioFailsTheRealizationNamingBoth) {
+  const CampaignSpec spec = ottawa(100, 0.45, 300);
+  RealizationRun run(spec, TaskKey{0, 0, 0});
+  EXPECT_TRUE(run.advance(0));  // finished: failed
+  const std::string& why = run.result().failure;
+  EXPECT_NE(why.find("e0 = 0.45 is out of reach"), std::string::npos) << why;
+  EXPECT_NE(why.find("at zero friction"), std::string::npos) << why;
+  EXPECT_TRUE(run.result().tests.empty());
+}
+
+}  // namespace
+}  // namespace sgf
