@@ -14,3 +14,4 @@ target_compile_definitions(test_io_run_mpi PRIVATE SGF_SOURCE_DIR="${PROJECT_SOU
 add_dependencies(test_io_run_mpi sgf-mc)
 
 sgf_unit_test(test_io_vtk_export SOURCES test_vtk_export.cc LIBS sgf_io LABELS unit)
+sgf_unit_test(test_io_packing_text SOURCES test_packing_text.cc LIBS sgf_io LABELS unit)
