@@ -1,8 +1,9 @@
 # analysis: statistics, fits, fatigue models, tables and plots; reads the store through io, calls no MPI.
 add_library(sgf_analysis STATIC
+  CampaignSummary.cc
   DegradationFit.cc
   DegradationModel.cc
   FatigueCurve.cc
 )
 target_include_directories(sgf_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sgf_analysis PUBLIC sgf_options GSL::gsl Eigen3::Eigen)
+target_link_libraries(sgf_analysis PUBLIC sgf_io sgf_options GSL::gsl Eigen3::Eigen)

@@ -24,7 +24,8 @@ endif()
 add_library(sgf_hdf5 INTERFACE)
 target_include_directories(sgf_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sgf_hdf5 INTERFACE ${HDF5_LIBRARIES} MPI::MPI_C)
-target_compile_definitions(sgf_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+# The C API only: Open MPI's deprecated C++ bindings would otherwise need libmpi_cxx in every link.
+target_compile_definitions(sgf_hdf5 INTERFACE ${HDF5_DEFINITIONS} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 
 find_package(Eigen3 3.3 QUIET NO_MODULE)
 if(NOT Eigen3_FOUND)

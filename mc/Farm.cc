@@ -1,5 +1,7 @@
 #include "Farm.h"
 
+#include "CampaignSummary.h"
+
 #include <dirent.h>
 #include <mpi.h>
 #include <sched.h>
@@ -726,7 +728,12 @@ int runCampaignCommand(const RunRequest& request, const std::function<TaskFactor
     });
     collectively([&] { factory = makeFactory(); });
     if (mpi.rank() == 0) std::cout << plan << std::flush;
-    return runCampaign(*spec, factory, request.farm);
+    const int code = runCampaign(*spec, factory, request.farm);
+    if (code == 0 && mpi.rank() == 0 && request.summary) {
+      const StoreReader store(spec->storePath);
+      std::cout << "\nN_U per COV level and CSA (" << spec->storePath << "):\n" << campaignSummary(store) << std::flush;
+    }
+    return code;
   } catch (const Error& e) {
     if (mpi.rank() == 0) std::cerr << "sgf-mc: " << e.what() << std::endl;
     return e.exitCode();

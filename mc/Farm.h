@@ -63,6 +63,7 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
 struct RunRequest {
   std::string campaignFile, output;
   FarmOptions farm;
+  bool summary = false;  // end with the N_U table of the store (analysis/CampaignSummary)
 };
 
 /// Everything `sgf-mc CAMPAIGN.yaml` does after parsing: MPI_Init … MPI_Finalize, the campaign and

@@ -12,6 +12,7 @@ namespace sgf::cli {
 
 Action addRunVerb(CLI::App& app) {
   auto o = std::make_shared<RunRequest>();
+  o->summary = true;
   app.add_option("campaign", o->campaignFile, "campaign file to run or resume");
   app.add_option("--output", o->output, "store path overriding campaign.output (relative to the working directory)");
   app.add_flag("--retry-failed", o->farm.retryFailed,
@@ -22,6 +23,7 @@ Action addRunVerb(CLI::App& app) {
   app.add_option("--progress-interval", o->farm.progressInterval,
                  "seconds between progress lines when stderr is not a terminal (default 30)")
       ->check(CLI::Range(0.0, 1e7));
+  app.add_flag("!--no-summary", o->summary, "do not end with the N_U table per COV level and CSA");
   return [o] {
     if (o->campaignFile.empty()) {
       std::cerr << "sgf-mc: no campaign file given (see sgf-mc --help)\n";

@@ -20,13 +20,11 @@ namespace sgf::cli {
 namespace {
 
 struct TriaxialOptions {
-  std::string file, output, plotDir, packing;
+  std::string file, plotDir, packing;
   std::size_t covIndex = 0;
   std::int64_t realization = 0;
   bool json = false;
 };
-
-double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
 // NaN for "not met" in JSON would be invalid: null instead.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -60,9 +58,7 @@ void plot(const std::string& dir, const TestRecord& t, std::size_t index) {
 }
 
 int runTriaxial(const TriaxialOptions& o) {
-  LoadOptions load;
-  load.outputOverride = o.output;
-  const CampaignSpec spec = loadCampaign(o.file, load);
+  const CampaignSpec spec = loadCampaign(o.file);
   if (o.covIndex >= spec.sample.cov.size())
     badInput(o.file + ": --cov-index " + std::to_string(o.covIndex) + " out of range; accepted: 0.." +
              std::to_string(spec.sample.cov.size() - 1));
@@ -156,7 +152,6 @@ int runTriaxial(const TriaxialOptions& o) {
                 t["stop_reason"].get<std::string>().c_str());
   }
   std::cout << "  (+: censored at the cycles run; N_U by criterion (a) δ ≤ δ_f, interpolated between cycles)\n";
-  (void)nan;
   return 0;
 }
 
@@ -168,7 +163,6 @@ Action addTriaxialVerb(CLI::App& app) {
   sub->add_option("campaign", o->file, "campaign file")->required();
   sub->add_option("--cov-index", o->covIndex, "which COV level of the campaign (0-based)")->capture_default_str();
   sub->add_option("--realization", o->realization, "which realization (0-based)")->capture_default_str();
-  sub->add_option("--output", o->output, "store path override (unused: triaxial writes no store)");
   sub->add_option("--plot", o->plotDir, "write histories, per-cycle tables and q–ε / p plots (PNG) here");
   sub->add_option("--export-packing", o->packing, "write the consolidated packing (text) here");
   sub->add_flag("--json", o->json, "print the result as JSON");

@@ -108,7 +108,9 @@ engines.append(NewtonIntegrator(damping=0.2))
 O.engines = engines
 O.cell.velGrad = velgrad(0.0)
 
+collider = engines[1]
 O.run(args.warmup, True)
+runs0 = collider.numAction
 t0, c0 = time.perf_counter(), time.process_time()
 O.run(args.steps, True)
 wall, cpu = time.perf_counter() - t0, time.process_time() - c0
@@ -130,6 +132,7 @@ out = {
     "cpu_s": cpu,  # process CPU time of the timed steps: cpu/wall is the share of the core it got
     "particle_steps_per_s": n * args.steps / wall,
     "contacts_per_particle": 2.0 * len(real) / n,
+    "collider_runs": collider.numAction - runs0,
     "overlapping_per_particle": 2.0 * sum(1 for i in real if i.geom.penetrationDepth > 0) / n,
     "p_Pa": p,
     "time_step_s": O.dt,
