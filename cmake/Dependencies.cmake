@@ -42,6 +42,12 @@ if(NOT METIS_FOUND)
   sgf_missing("METIS" "libmetis-dev")
 endif()
 
+# The threaded pair loop of large scenes (issue 11); GCC's libgomp.
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(NOT OpenMP_CXX_FOUND)
+  sgf_missing("OpenMP for C++" "libgomp1 (with g++)")
+endif()
+
 find_package(yaml-cpp QUIET)
 if(NOT yaml-cpp_FOUND)
   sgf_missing("yaml-cpp" "libyaml-cpp-dev")

@@ -1,17 +1,18 @@
-# core: the DEM engine. Eigen and GSL only; never MPI, HDF5 or YAML (DESIGN.md).
+# core: the DEM engine. Eigen and GSL, METIS and OpenMP for large scenes; never MPI, HDF5 or YAML (DESIGN.md).
 add_library(sgf_core STATIC
   Consolidation.cc
   ContactList.cc
   CyclicTriaxialTest.cc
   Engine.cc
   IsotropicCompression.cc
+  Partition.cc
   PeriodicCell.cc
   RandomPacking.cc
   RealizationResult.cc
   RandomStream.cc
 )
 target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sgf_core PUBLIC sgf_options Eigen3::Eigen GSL::gsl)
+target_link_libraries(sgf_core PUBLIC sgf_options Eigen3::Eigen GSL::gsl PRIVATE METIS::METIS OpenMP::OpenMP_CXX)
 
 # Sample generation (issue 4).
 target_sources(sgf_core PRIVATE ParticleSizeDistribution.cc SampleGenerator.cc)

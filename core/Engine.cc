@@ -1,11 +1,19 @@
 #include "Engine.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <numeric>
 #include <sstream>
+#include <type_traits>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "BinaryStream.h"
 #include "Error.h"
+#include "Partition.h"
 
 namespace sgf {
 
@@ -104,44 +112,157 @@ std::size_t Engine::indexOf(std::uint64_t id) const {
   throw Error(ErrorKind::Runtime, "no particle with id " + std::to_string(id));
 }
 
-namespace {
-// Spreads the low 10 bits of v so that two zero bits separate each (for a 30-bit Morton key).
-std::uint32_t spreadBits(std::uint32_t v) {
-  v &= 0x3ffu;
-  v = (v | (v << 16)) & 0x030000ffu;
-  v = (v | (v << 8)) & 0x0300f00fu;
-  v = (v | (v << 4)) & 0x030c30c3u;
-  v = (v | (v << 2)) & 0x09249249u;
-  return v;
-}
-}  // namespace
-
 // Neighbours in space become neighbours in memory (Morton order of the reduced coordinates), so the
 // pair loop's reads of partner j mostly hit cache lines already loaded for earlier pairs: measured 1.7×
 // on 30,000 particles (tests/bench/README.md).
 void Engine::sortForLocality() {
   const std::size_t n = p_.size();
   std::vector<std::pair<std::uint32_t, std::size_t>> keys(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c[3];
-    for (int k = 0; k < 3; ++k) {
-      const double u = p_.s[i][k] - std::floor(p_.s[i][k]);
-      c[k] = std::min<std::uint32_t>(1023u, static_cast<std::uint32_t>(u * 1024));
-    }
-    keys[i] = {spreadBits(c[0]) | (spreadBits(c[1]) << 1) | (spreadBits(c[2]) << 2), i};
-  }
+  for (std::size_t i = 0; i < n; ++i) keys[i] = {mortonKey(p_.s[i]), i};
   std::sort(keys.begin(), keys.end());
   std::vector<std::size_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = keys[k].second;
   p_.permute(order);
 }
 
+void Engine::setThreads(int threads) {
+  if (threads < 1 || threads > 1024) badInput("threads must be in [1, 1024], got " + std::to_string(threads));
+  settings_.threads = threads;
+  if (!partStart_.empty()) indexCutContacts();
+}
+
+void Engine::setPartitioning(std::int64_t particlesPerPart, std::int64_t parts) {
+  if (particlesPerPart < 0 || parts < 0) badInput("particles per part and parts must not be negative");
+  settings_.particlesPerPart = particlesPerPart;
+  settings_.parts = parts;
+  if (list_.rowStart.size() != p_.size() + 1) return;  // the next prepare() partitions
+  const int wanted = wantedParts();
+  if (wanted == static_cast<int>(partCount()) && (wanted == 1 || partitionings_ > 0)) return;
+  if (wanted > 1) partition(wanted);
+  else {
+    partStart_.clear();
+    indexCutContacts();
+  }
+}
+
+int Engine::wantedParts() const {
+  if (settings_.parts > 0) return static_cast<int>(settings_.parts);
+  if (settings_.particlesPerPart <= 0) return 1;
+  const auto parts = static_cast<std::int64_t>(p_.size()) / settings_.particlesPerPart;
+  return parts >= 2 ? static_cast<int>(std::min<std::int64_t>(parts, 1 << 20)) : 1;
+}
+
+// METIS parts of the candidate graph, then particles renumbered part by part (Morton order inside),
+// so that a part is one index range and a thread's particles are contiguous in memory.
+void Engine::partition(int parts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::int32_t> part = partitionCandidateGraph(list_, p_.size(), parts);
+  const std::vector<std::size_t> order = partitionOrder(part, p_, parts, partStart_);
+  p_.permute(order);
+  permuteContactList(list_, order);
+  ++partitionings_;
+  indexCutContacts();
+  cutBaseline_ = cutFraction_;
+  partitionSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The cut candidates (partner in a later part) get slots in candidate order; each particle's arriving
+// slots are listed in that order too, which fixes the order in which the second pass adds them.
+void Engine::indexCutContacts() {
+  const std::size_t n = p_.size(), parts = partCount();
+  partCutStart_.assign(parts + 1, 0);
+  cutInStart_.assign(n + 1, 0);
+  std::size_t cut = 0;
+  std::vector<double> work(parts, 0.0);
+  for (std::size_t q = 0; q < parts; ++q) {
+    const std::size_t lo = partBegin(q), hi = partEnd(q);
+    for (std::size_t i = lo; i < hi; ++i)
+      for (std::int32_t c = list_.rowStart[i]; c < list_.rowStart[i + 1]; ++c)
+        if (static_cast<std::size_t>(list_.partner[c]) >= hi) {
+          ++cut;
+          ++cutInStart_[list_.partner[c] + 1];
+        }
+    partCutStart_[q + 1] = static_cast<std::int32_t>(cut);
+    work[q] = static_cast<double>(hi - lo) + (hi > lo ? list_.rowStart[hi] - list_.rowStart[lo] : 0);
+  }
+  std::partial_sum(cutInStart_.begin(), cutInStart_.end(), cutInStart_.begin());
+  cutInSlot_.resize(cut);
+  std::vector<std::int32_t> fill(cutInStart_.begin(), cutInStart_.end() - 1);
+  std::int32_t slot = 0;
+  for (std::size_t q = 0; q < parts; ++q) {
+    const std::size_t hi = partEnd(q);
+    for (std::size_t i = partBegin(q); i < hi; ++i)
+      for (std::int32_t c = list_.rowStart[i]; c < list_.rowStart[i + 1]; ++c)
+        if (static_cast<std::size_t>(list_.partner[c]) >= hi) cutInSlot_[fill[list_.partner[c]]++] = slot++;
+  }
+  cutForce_.assign(cut, Vec3::Zero());
+  cutTorque_.assign(cut, Vec3::Zero());
+  partSums_.assign(parts, PartSums{});
+  cutFraction_ = list_.candidates() ? static_cast<double>(cut) / static_cast<double>(list_.candidates()) : 0.0;
+
+  // Threads take contiguous runs of parts of about equal work (particles + candidates).
+  const int threads = static_cast<int>(std::min<std::size_t>(settings_.threads, parts));
+  threadPartStart_.assign(threads + 1, static_cast<int>(parts));
+  threadPartStart_[0] = 0;
+  const double total = std::accumulate(work.begin(), work.end(), 0.0);
+  double done = 0;
+  int t = 1;
+  for (std::size_t q = 0; q < parts && t < threads; ++q) {
+    done += work[q];
+    while (t < threads && done >= total * t / threads) threadPartStart_[t++] = static_cast<int>(q + 1);
+  }
+}
+
+// After every list build: a partitioned scene re-indexes its cut contacts, and repartitions once the
+// particles have moved enough that the cut has grown by repartitionGrowth (plus one point, so that a
+// cut near zero does not trigger on noise).
+void Engine::afterListBuild() {
+  if (partStart_.empty()) return;
+  indexCutContacts();
+  if (cutFraction_ > settings_.repartitionGrowth * cutBaseline_ && cutFraction_ > cutBaseline_ + 0.01)
+    partition(static_cast<int>(partCount()));
+}
+
+template <class First, class Second>
+void Engine::onParts(First&& first, Second&& second) {
+  constexpr bool twoPhases = !std::is_same_v<std::decay_t<Second>, std::nullptr_t>;
+  const std::size_t parts = partCount();
+  const int runs = static_cast<int>(threadPartStart_.size()) - 1;
+  if (runs <= 1) {
+    for (std::size_t q = 0; q < parts; ++q) first(q);
+    if constexpr (twoPhases)
+      for (std::size_t q = 0; q < parts; ++q) second(q);
+    return;
+  }
+#ifdef _OPENMP
+#pragma omp parallel num_threads(runs)
+  {
+    // A smaller team than asked for (OMP_THREAD_LIMIT, nesting) takes the runs in turn.
+    const int team = omp_get_num_threads(), me = omp_get_thread_num();
+    for (int r = me; r < runs; r += team)
+      for (int q = threadPartStart_[r]; q < threadPartStart_[r + 1]; ++q) first(static_cast<std::size_t>(q));
+    if constexpr (twoPhases) {
+#pragma omp barrier
+      for (int r = me; r < runs; r += team)
+        for (int q = threadPartStart_[r]; q < threadPartStart_[r + 1]; ++q) second(static_cast<std::size_t>(q));
+    }
+  }
+#else
+  for (std::size_t q = 0; q < parts; ++q) first(q);
+  if constexpr (twoPhases)
+    for (std::size_t q = 0; q < parts; ++q) second(q);
+#endif
+}
+
 void Engine::prepare() {
   if (list_.rowStart.size() != p_.size() + 1) {
-    if (list_.rowStart.empty()) sortForLocality();
+    if (list_.rowStart.empty() && settings_.renumber) sortForLocality();
     const double skin = settings_.skinFactor * meanRadius();
     rebuildContactList(list_, p_, cell_, skin, law_.rolling, law_.twisting);
     maxDisplacement_ = 0;
+    const int parts = wantedParts();
+    if (parts > 1) partition(parts);
+    else partStart_.clear();
   }
   if (!forcesValid_) {
     computeForces(0.0);
@@ -166,15 +287,9 @@ double Engine::energyImbalance() const {
          (elasticEnergy() + kinetic_ + g.frictionDissipation + g.rollingDissipation + g.dampingDissipation);
 }
 
-void Engine::step() {
-  if (p_.size() == 0) badInput("the engine has no particles");
-  prepare();
-  if (!ledgerStarted_) resetLedger();
-  const double dt = dt_;
+// 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
+void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums) {
   const double lambda = settings_.damping;
-  const std::size_t n = p_.size();
-
-  // 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
   double kinetic = 0, damped = 0;
   const double halfDt = 0.5 * dt;
   const auto damp = [lambda, dt, halfDt, &damped](double& vel, double f, double invM) {
@@ -183,7 +298,7 @@ void Engine::step() {
     damped -= fd * 0.5 * (vel + next) * dt;
     vel = next;
   };
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = lo; i < hi; ++i) {
     const double m = p_.mass[i], inertia = p_.inertia[i];
     const double invM = 1.0 / m, invI = 1.0 / inertia;
     Vec3& v = p_.v[i];
@@ -198,17 +313,50 @@ void Engine::step() {
     damp(w[2], t[2], invI);
     kinetic += 0.5 * (m * v.squaredNorm() + inertia * w.squaredNorm());
   }
+  sums.kinetic = kinetic;
+  sums.damped = damped;
+}
 
-  // 2. Cell and positions.
-  appliedGradient_ = velocityGradient_;
-  cell_.deform(velocityGradient_, dt);
+// 2. Positions in the already deformed cell.
+void Engine::advancePositions(std::size_t lo, std::size_t hi, double dt, PartSums& sums) {
   const Mat3& h = cell_.h();
   const Mat3& hInv = cell_.hInverse();
   double maxDisp2 = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = lo; i < hi; ++i) {
     p_.s[i] += hInv * (p_.v[i] * dt);
     p_.x[i] = h * p_.s[i];
     maxDisp2 = std::max(maxDisp2, (h * (p_.s[i] - list_.s0[i])).squaredNorm());
+  }
+  sums.maxDisp2 = maxDisp2;
+}
+
+void Engine::step() {
+  if (p_.size() == 0) badInput("the engine has no particles");
+  prepare();
+  if (!ledgerStarted_) resetLedger();
+  const double dt = dt_;
+  const std::size_t n = p_.size();
+
+  // 1. and 2., with the cell deformed in between; sums in part order.
+  double kinetic = 0, damped = 0, maxDisp2 = 0;
+  appliedGradient_ = velocityGradient_;
+  if (partStart_.empty()) {
+    PartSums sums;
+    advanceVelocities(0, n, dt, sums);
+    cell_.deform(velocityGradient_, dt);
+    advancePositions(0, n, dt, sums);
+    kinetic = sums.kinetic;
+    damped = sums.damped;
+    maxDisp2 = sums.maxDisp2;
+  } else {
+    onParts([&](std::size_t q) { advanceVelocities(partBegin(q), partEnd(q), dt, partSums_[q]); });
+    cell_.deform(velocityGradient_, dt);
+    onParts([&](std::size_t q) { advancePositions(partBegin(q), partEnd(q), dt, partSums_[q]); });
+    for (const PartSums& s : partSums_) {
+      kinetic += s.kinetic;
+      damped += s.damped;
+      maxDisp2 = std::max(maxDisp2, s.maxDisp2);
+    }
   }
   maxDisplacement_ = std::sqrt(maxDisp2);
 
@@ -216,6 +364,7 @@ void Engine::step() {
   if (contactListExpired(list_, cell_, maxDisplacement_)) {
     rebuildContactList(list_, p_, cell_, list_.skin, law_.rolling, law_.twisting);
     maxDisplacement_ = 0;
+    afterListBuild();
   }
 
   // 4. Forces at the new positions.
@@ -271,12 +420,59 @@ void Engine::computeForces(double dtIncrement) {
   else computeForcesWith<false, false>(dtIncrement);
 }
 
-// The pair loop, written once; the law's optional parts are compiled in or out.
 template <bool Rolling, bool Twisting>
 void Engine::computeForcesWith(double dt) {
-  const std::size_t n = p_.size();
-  std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
-  std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
+  PartSums total;
+  if (partStart_.empty()) {
+    std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
+    std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
+    pairLoop<Rolling, Twisting, false>(0, p_.size(), dt, total, nullptr, nullptr);
+  } else {
+    // Owner computes: a part's rows add to its own particles directly and leave the forces on partners
+    // in later parts in their cut slots; the second pass adds those slots, in slot order, once every
+    // part has written its own. No two threads write the same memory, and no sum depends on which
+    // thread ran which part.
+    onParts(
+        [&](std::size_t q) {
+          const std::size_t lo = partBegin(q), hi = partEnd(q);
+          std::fill(p_.force.begin() + lo, p_.force.begin() + hi, Vec3::Zero());
+          std::fill(p_.torque.begin() + lo, p_.torque.begin() + hi, Vec3::Zero());
+          pairLoop<Rolling, Twisting, true>(lo, hi, dt, partSums_[q], cutForce_.data() + partCutStart_[q],
+                                            cutTorque_.data() + partCutStart_[q]);
+        },
+        [&](std::size_t q) { gatherCutContacts(partBegin(q), partEnd(q)); });
+    for (const PartSums& s : partSums_) {
+      total.moment += s.moment;
+      total.friction += s.friction;
+      total.rolling += s.rolling;
+      total.contacts += s.contacts;
+    }
+  }
+  const Mat3 l = appliedGradient_;
+  if (dt > 0) ledger_.boundaryWork -= 0.5 * dt * (stressMoment_ + total.moment).cwiseProduct(l).sum();
+  stressMoment_ = total.moment;
+  activeContacts_ = total.contacts;
+  ledger_.frictionDissipation += total.friction;
+  ledger_.rollingDissipation += total.rolling;
+}
+
+void Engine::gatherCutContacts(std::size_t lo, std::size_t hi) {
+  for (std::size_t j = lo; j < hi; ++j) {
+    Vec3 f = p_.force[j], t = p_.torque[j];
+    for (std::int32_t s = cutInStart_[j]; s < cutInStart_[j + 1]; ++s) {
+      f += cutForce_[cutInSlot_[s]];
+      t += cutTorque_[cutInSlot_[s]];
+    }
+    p_.force[j] = f;
+    p_.torque[j] = t;
+  }
+}
+
+// The pair loop over rows [lo, hi), written once; the law's optional parts are compiled in or out.
+// Partitioned: a partner at or beyond hi belongs to a later part, and its force and torque go to the
+// next cut slot instead (zero when the pair does not touch), in candidate order.
+template <bool Rolling, bool Twisting, bool Partitioned>
+void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
   const CundallStrackConstants law(law_);
   const auto& shifts = cell_.shifts();
   const Mat3 l = appliedGradient_;
@@ -297,14 +493,26 @@ void Engine::computeForcesWith(double dt) {
   Mat3 moment = Mat3::Zero();
   double friction = 0, rollingLoss = 0;
   std::size_t contacts = 0;
+  std::size_t slot = 0;
 
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = lo; i < hi; ++i) {
     const Vec3 xi = x[i], vi = v[i], wi = w[i];
     const double ri = r[i], ki = k[i];
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     const std::int32_t end = list_.rowStart[i + 1];
     for (std::int32_t c = list_.rowStart[i]; c < end; ++c) {
       const std::int32_t j = partner[c];
+      Vec3* fj = force + j;
+      Vec3* tj = torque + j;
+      if constexpr (Partitioned) {
+        if (static_cast<std::size_t>(j) >= hi) {
+          fj = cutForce + slot;
+          tj = cutTorque + slot;
+          ++slot;
+          fj->setZero();
+          tj->setZero();
+        }
+      }
       const Vec3 branch = x[j] + shifts[shift[c]] - xi;
       const double d2 = branch.squaredNorm();
       const double rj = r[j], reach = ri + rj;
@@ -339,10 +547,10 @@ void Engine::computeForcesWith(double dt) {
 
       const Vec3 f = fn * nrm + fs;
       fi -= f;
-      force[j] += f;
+      *fj += f;
       const Vec3 tq = fs.cross(nrm);  // = −n × F_s: the shear force's moment about each centre per unit arm
       ti += ai * tq;
-      torque[j] += aj * tq;
+      *tj += aj * tq;
 
       if constexpr (Rolling || Twisting) {
         const Vec3 wr = w[j] - wi;
@@ -356,7 +564,7 @@ void Engine::computeForcesWith(double dt) {
           rollingLoss += slipVector(mr, stored, roll, law.etaR * capArm, kr);
           rolling[c] = mr;
           ti -= mr;
-          torque[j] += mr;
+          *tj += mr;
         }
         if constexpr (Twisting) {
           const double ktw = law.alphaTw * kt * ri * rj;
@@ -365,7 +573,7 @@ void Engine::computeForcesWith(double dt) {
           rollingLoss += slipScalar(mt, twisting[c], twist, law.etaTw * capArm, ktw);
           twisting[c] = mt;
           ti -= mt * nrm;
-          torque[j] += mt * nrm;
+          *tj += mt * nrm;
         }
       }
       moment.noalias() += f * branch.transpose();
@@ -374,11 +582,10 @@ void Engine::computeForcesWith(double dt) {
     torque[i] += ti;
   }
 
-  if (dt > 0) ledger_.boundaryWork -= 0.5 * dt * (stressMoment_ + moment).cwiseProduct(l).sum();
-  stressMoment_ = moment;
-  activeContacts_ = contacts;
-  ledger_.frictionDissipation += friction;
-  ledger_.rollingDissipation += rollingLoss;
+  sums.moment = moment;
+  sums.friction = friction;
+  sums.rolling = rollingLoss;
+  sums.contacts = contacts;
 }
 
 template <class Visit>
@@ -478,14 +685,16 @@ double Engine::inertialNumber(double strainRate, double diameter, double pressur
 // ---- state ---------------------------------------------------------------------------------------
 
 namespace {
-constexpr std::uint64_t kStateMagic = 0x31304d4544464753ull;  // "SGFDEM01"
+constexpr std::uint64_t kStateMagic = 0x32304d4544464753ull;  // "SGFDEM02"
 }
 
 void Engine::save(std::ostream& out) const {
   using namespace binary;
   put(out, kStateMagic);
   put(out, cell_.h());
-  put(out, settings_);
+  EngineSettings settings = settings_;
+  settings.threads = 1;  // how a run is executed is not part of its state
+  put(out, settings);
   put(out, law_);
   putVector(out, p_.id); putVector(out, p_.s); putVector(out, p_.v); putVector(out, p_.omega);
   putVector(out, p_.force); putVector(out, p_.torque); putVector(out, p_.radius); putVector(out, p_.mass);
@@ -498,6 +707,7 @@ void Engine::save(std::ostream& out) const {
   put(out, dt_); put(out, time_); put(out, steps_); put(out, solidVolume_); put(out, kinetic_);
   put(out, maxDisplacement_); put(out, activeContacts_); put(out, ledger_);
   put(out, ledgerStarted_); put(out, forcesValid_);
+  putVector(out, partStart_); put(out, cutBaseline_); put(out, partitionings_);
   if (!out) throw Error(ErrorKind::Runtime, "writing the engine state failed");
 }
 
@@ -526,11 +736,18 @@ Engine Engine::load(std::istream& in) {
   get(in, e.dt_); get(in, e.time_); get(in, e.steps_); get(in, e.solidVolume_); get(in, e.kinetic_);
   get(in, e.maxDisplacement_); get(in, e.activeContacts_); get(in, e.ledger_);
   get(in, e.ledgerStarted_); get(in, e.forcesValid_);
+  getVector(in, e.partStart_); get(in, e.cutBaseline_); get(in, e.partitionings_);
   const std::size_t n = p.radius.size();
   const auto same = [n](std::size_t m) { return m == n; };
   if (!same(p.id.size()) || !same(p.v.size()) || !same(p.mass.size()) || (c.rowStart.size() != n + 1 && !c.rowStart.empty()) ||
       c.partner.size() != c.shift.size() || c.partner.size() != c.active.size() || !same(c.s0.size()))
     throw Error(ErrorKind::Runtime, "engine state inconsistent (array sizes differ)");
+  if (!e.partStart_.empty()) {
+    if (e.partStart_.front() != 0 || static_cast<std::size_t>(e.partStart_.back()) != n ||
+        !std::is_sorted(e.partStart_.begin(), e.partStart_.end()) || c.rowStart.size() != n + 1)
+      throw Error(ErrorKind::Runtime, "engine state inconsistent (partition does not cover the particles)");
+    e.indexCutContacts();
+  }
   return e;
 }
 

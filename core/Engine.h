@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "ContactList.h"
 #include "CundallStrack.h"
@@ -27,6 +28,14 @@ struct EngineSettings {
   double timeStepFactor = 0.5;  // c in Δt = c·min_i r_i·sqrt(2·r_i·ρ/k_i) / rotationalTimeStepDivisor(law)
   double fixedTimeStep = 0;     // [s]; > 0 replaces the critical-step estimate
   double skinFactor = 0.3;      // Verlet skin as a fraction of the mean radius
+  bool renumber = true;         // Morton order of the particles at the first list build (memory locality)
+  // Large scenes (issue 11): a scene of at least 2·particlesPerPart particles is cut into
+  // N / particlesPerPart METIS parts, which threads share out. The parts fix the order in which forces
+  // are summed, so results depend on the scene and these settings, never on `threads`.
+  std::int64_t particlesPerPart = 20000;  // 0: never partition
+  std::int64_t parts = 0;                 // > 0: exactly this many parts, whatever the size
+  double repartitionGrowth = 1.3;         // repartition when the cut fraction has grown by this factor
+  int threads = 1;                        // threads of a partitioned scene (an execution setting, not state)
 };
 
 struct Fabric {
@@ -53,6 +62,18 @@ public:
   void setDensity(double density);
   void setDamping(double damping) { settings_.damping = damping; }
   const EngineSettings& settings() const { return settings_; }
+  /// Threads for the pair loop and integrator of a partitioned scene; a one-part scene runs on one.
+  void setThreads(int threads);
+  /// Changes EngineSettings::particlesPerPart and ::parts; partitions (or joins) the scene now if it
+  /// has a list, else at the next prepare(). Results then follow the new parts.
+  void setPartitioning(std::int64_t particlesPerPart, std::int64_t parts);
+
+  // The partition of a large scene: one part below the threshold.
+  std::size_t partCount() const { return partStart_.empty() ? 1 : partStart_.size() - 1; }
+  /// Fraction of the Verlet candidates whose partner lies in another part (0 with one part).
+  double cutFraction() const { return cutFraction_; }
+  std::uint64_t partitionings() const { return partitionings_; }
+  double partitionSeconds() const { return partitionSeconds_; }
 
   /// Builds the neighbour list and evaluates the forces of the current configuration, if not done yet
   /// (step() does it by itself; call it to read forces or stress before the first step).
@@ -113,6 +134,28 @@ private:
   void computeForces(double dtIncrement);
   template <bool Rolling, bool Twisting>
   void computeForcesWith(double dtIncrement);
+  struct PartSums {  // one part's share of the global sums, added in part order
+    Mat3 moment = Mat3::Zero();
+    double friction = 0, rolling = 0, kinetic = 0, damped = 0, maxDisp2 = 0;
+    std::size_t contacts = 0;
+  };
+  template <bool Rolling, bool Twisting, bool Partitioned>
+  void pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque);
+  void gatherCutContacts(std::size_t lo, std::size_t hi);
+  void advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums);
+  void advancePositions(std::size_t lo, std::size_t hi, double dt, PartSums& sums);
+  std::size_t partBegin(std::size_t part) const { return partStart_.empty() ? 0 : partStart_[part]; }
+  std::size_t partEnd(std::size_t part) const { return partStart_.empty() ? p_.size() : partStart_[part + 1]; }
+  /// Runs phase(part) for every part, the threads taking contiguous runs of parts; with two phases,
+  /// every part's first phase ends before any second phase starts.
+  template <class First, class Second>
+  void onParts(First&& first, Second&& second);
+  template <class Phase>
+  void onParts(Phase&& phase) { onParts(phase, nullptr); }
+  int wantedParts() const;
+  void partition(int parts);
+  void indexCutContacts();
+  void afterListBuild();
   template <class Visit>
   void forEachContact(Visit&& visit) const;
   void checkHealth() const;
@@ -134,6 +177,20 @@ private:
   EnergyLedger ledger_;
   bool ledgerStarted_ = false;
   bool forcesValid_ = false;
+
+  // Partition (saved with the state); empty for one part.
+  std::vector<std::int32_t> partStart_;     // size parts + 1: each part's index range
+  double cutBaseline_ = 0;                  // the cut fraction right after the last partitioning
+  std::uint64_t partitionings_ = 0;
+  // Derived from the partition and the list at every build.
+  double cutFraction_ = 0;
+  double partitionSeconds_ = 0;             // wall time spent partitioning (diagnostic)
+  std::vector<std::int32_t> partCutStart_;  // size parts + 1: each part's first cut slot
+  std::vector<std::int32_t> cutInStart_;    // size N + 1: the cut slots whose partner is each particle
+  std::vector<std::int32_t> cutInSlot_;     //   in slot order, which is candidate order
+  std::vector<Vec3> cutForce_, cutTorque_;  // per cut slot: force and torque on the partner
+  std::vector<int> threadPartStart_;        // size threads + 1: contiguous runs of parts
+  std::vector<PartSums> partSums_;
 };
 
 }  // namespace sgf

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "Cpus.h"
 #include "Error.h"
 #include "YamlSchema.h"
 #include "YamlTree.h"
@@ -50,7 +51,7 @@ const yaml::KeyIndex kSchema = {
       "delta_f", "p_ratio", "nu_criterion", "fractional_nu"}},
     {"numerics",
      {"density_kg_m3", "damping", "time_step_factor", "fixed_time_step_s", "skin_factor", "inertial_limit",
-      "inertial_action"}},
+      "inertial_action", "particles_per_part", "threads"}},
     {"outputs", {"history_per_cycle", "packings", "fabric"}},
     {"checkpoint", {"interval_s"}},
 };
@@ -405,6 +406,9 @@ void readNumerics(const MapReader& root, NumericsSpec& n) {
   n.inertialLimit = m.number("inertial_limit", 1e-3, Range::positive(1));
   n.inertialAction =
       m.choice("inertial_action", 0, {"warn", "fail"}) == 0 ? InertialAction::Warn : InertialAction::Fail;
+  n.particlesPerPart = m.integer("particles_per_part", 20000, 0, std::int64_t{1} << 40, "particles (0: never partition)");
+  n.threads = 0;
+  if (m.has("threads") && m.string("threads", "auto") != "auto") n.threads = m.integer("threads", 0, 1, 256, "threads, or auto");
 }
 
 void readOutputs(const MapReader& root, OutputsSpec& o) {
@@ -698,7 +702,13 @@ EngineSettings engineSettings(const CampaignSpec& spec) {
   s.timeStepFactor = n.timeStepFactor;
   s.fixedTimeStep = n.fixedTimeStep;
   s.skinFactor = n.skinFactor;
+  s.particlesPerPart = n.particlesPerPart;
+  s.threads = taskThreads(spec);
   return s;
+}
+
+int taskThreads(const CampaignSpec& spec) {
+  return spec.numerics.threads > 0 ? static_cast<int>(spec.numerics.threads) : cpusAvailable();
 }
 
 ParticleSizeDistribution targetPsd(const CampaignSpec& spec) {

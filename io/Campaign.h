@@ -117,6 +117,8 @@ struct NumericsSpec {
   double skinFactor = 0.3;                // Verlet skin / mean radius [-]
   double inertialLimit = 1e-3;            // largest quasi-static inertial number [-]
   InertialAction inertialAction = InertialAction::Warn;
+  std::int64_t particlesPerPart = 20000;  // a sample of ≥ 2× this many particles is cut into METIS parts; 0 = never
+  std::int64_t threads = 0;               // threads per task of a partitioned sample; 0 = auto (the rank's CPUs)
 };
 
 struct OutputsSpec {
@@ -260,6 +262,9 @@ CampaignSpec parseCampaign(const std::string& path, std::string text, const Load
 ContactParams contactParams(const CampaignSpec& spec);
 /// Engine settings as configured; the cyclic test's density may differ under time scaling.
 EngineSettings engineSettings(const CampaignSpec& spec);
+/// The threads a task of this campaign runs a partitioned sample on in this process: numerics.threads,
+/// or under auto the CPUs of the process's affinity mask (one-part samples always run on one).
+int taskThreads(const CampaignSpec& spec);
 /// The target PSD (sizes in m).
 ParticleSizeDistribution targetPsd(const CampaignSpec& spec);
 /// The sample generator's spec: policy, N, cell, e0, cloud, drawing, fines size.

@@ -133,6 +133,12 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
   plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
   plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
 
+  // The engine's own rule (EngineSettings::particlesPerPart) on the planned count.
+  const std::int64_t ppp = spec.numerics.particlesPerPart;
+  const double parts = ppp > 0 ? std::floor(plan.particles / static_cast<double>(ppp)) : 1.0;
+  plan.parts = parts >= 2 ? static_cast<int>(std::min(parts, 1048576.0)) : 1;
+  plan.threadsPerTask = plan.parts > 1 ? std::min(plan.parts, taskThreads(spec)) : 1;
+
   const double cov0 = spec.sample.cov.front().seedKey();
   for (std::string_view name : {stream::kPsd, stream::kRadii, stream::kPlacement})
     plan.exampleSeeds.emplace_back(std::string(name), streamSeed(spec.seed, name, cov0, 0));
@@ -242,6 +248,18 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   o << "; checkpoints " << (spec.checkpoint.interval > 0 ? "every " + duration(spec.checkpoint.interval) : "off")
     << "\n";
 
+  if (plan.parts > 1) {
+    o << "  threads:       each sample is cut into " << plan.parts << " METIS parts (numerics.particles_per_part "
+      << count(static_cast<double>(n.particlesPerPart)) << "); here each task runs on "
+      << plural(static_cast<std::size_t>(plan.threadsPerTask), "thread")
+      << (n.threads > 0 ? " (numerics.threads)" : " (auto: the CPUs this process may use)")
+      << "; results do not depend on it.\n"
+      << "                 Give each rank its cores: mpirun --map-by slot:PE=T, or sbatch --cpus-per-task=T\n";
+  } else {
+    o << "  threads:       one per task (samples below 2 x numerics.particles_per_part = "
+      << (n.particlesPerPart > 0 ? count(2.0 * static_cast<double>(n.particlesPerPart)) : std::string("never"))
+      << " particles are not partitioned); one rank per core\n";
+  }
   o << "  rough cost:    time step " << num(plan.timeStep) << " s ("
     << (n.fixedTimeStep > 0 ? std::string("fixed")
                             : "c " + num(n.timeStepFactor) + ", r_min " + num(plan.minRadius * 1e3) + " mm")
@@ -343,7 +361,9 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
         {"fixed_time_step_s", n.fixedTimeStep},
         {"skin_factor", n.skinFactor},
         {"inertial_limit", n.inertialLimit},
-        {"inertial_action", toString(n.inertialAction)}}},
+        {"inertial_action", toString(n.inertialAction)},
+        {"particles_per_part", n.particlesPerPart},
+        {"threads", n.threads > 0 ? nlohmann::json(n.threads) : nlohmann::json("auto")}}},
       {"outputs",
        {{"history_per_cycle", spec.outputs.historyPerCycle},
         {"packings", spec.outputs.packings},
@@ -375,7 +395,9 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
                {"particle_steps_per_core_second", kParticleStepsPerCoreSecond},
                {"core_seconds_typical", plan.coreSecondsTypical},
                {"core_seconds_upper", plan.coreSecondsUpper},
-               {"consolidation_included", false}};
+               {"consolidation_included", false},
+               {"parts", plan.parts},
+               {"threads_per_task", plan.threadsPerTask}};
   return j.dump(2) + "\n";
 }
 

@@ -39,6 +39,9 @@ struct CampaignPlan {
   double particleStepsTypical = 0, particleStepsUpper = 0;
   double coreSecondsTypical = 0, coreSecondsUpper = 0;
 
+  int parts = 1;                    // METIS parts of each sample (numerics.particles_per_part)
+  int threadsPerTask = 1;           // threads each task runs on in this process (1 for one part)
+
   std::vector<std::pair<std::string, std::uint64_t>> exampleSeeds;  // per stream, at cov[0], realization 0
 };
 

@@ -1,5 +1,6 @@
 #include "Farm.h"
 
+#include "Cpus.h"
 #include "Calibration.h"
 #include "MpiSupport.h"
 #include "StoppingRule.h"
@@ -27,6 +28,7 @@
 
 #include "BuildInfo.h"
 #include "CampaignPlan.h"
+#include "Cpus.h"
 #include "CampaignStoreCheck.h"
 #include "Checkpoint.h"
 #include "Error.h"
@@ -697,6 +699,22 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
   return 0;
 }
 
+// A partitioned campaign's threads are what the first worker's affinity mask allows (auto) or what
+// the campaign asks for; more threads than CPUs would share cores and run slower than one, so say so.
+static void reportTaskThreads(const CampaignSpec& spec, const MpiSession& mpi) {
+  const CampaignPlan plan = planCampaign(spec);
+  if (plan.parts <= 1 || mpi.rank() != (mpi.size() > 1 ? 1 : 0)) return;
+  const int threads = std::min(plan.parts, taskThreads(spec)), cpus = cpusAvailable();
+  std::cerr << "sgf-mc: rank " << mpi.rank() << " runs each task on " << threads << " thread" << (threads > 1 ? "s" : "")
+            << " over " << plan.parts << " parts (" << cpus << " CPU" << (cpus > 1 ? "s" : "") << " available to it)";
+  if (threads > cpus)
+    std::cerr << "; warning: more threads than CPUs: bind each rank to its cores (mpirun --map-by slot:PE="
+              << threads << ") or lower numerics.threads";
+  else if (threads == 1 && spec.numerics.threads == 0)
+    std::cerr << "; give each rank several cores (mpirun --map-by slot:PE=T, sbatch --cpus-per-task=T) to thread them";
+  std::cerr << std::endl;
+}
+
 int runCampaignCommand(const RunRequest& request, const std::function<TaskFactory()>& makeFactory) {
   const MpiSession mpi;
   // Every rank validates the same files on its own (reading only), then all agree on the outcome: bad
@@ -712,6 +730,7 @@ int runCampaignCommand(const RunRequest& request, const std::function<TaskFactor
     });
     collectively([&] { factory = makeFactory(); });
     if (mpi.rank() == 0) std::cout << plan << std::flush;
+    reportTaskThreads(*spec, mpi);
     if (spec->type == CampaignType::Calibrate) return runCalibration(*spec, factory, request.farm);
     const int code = runCampaign(*spec, factory, request.farm);
     if (code == 0 && mpi.rank() == 0 && request.summary && spec->type == CampaignType::Sweep) {

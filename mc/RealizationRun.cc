@@ -47,10 +47,17 @@ RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key, std
   result_ = loadResult(in);
   bool haveConsolidated = false, haveTest = false;
   get(in, haveConsolidated);
-  if (haveConsolidated) consolidated_.emplace(Engine::load(in));
+  // Threads are how this process runs the task, not part of its state: a resumed task takes this
+  // process's (it gives the same results on any count).
+  const int threads = taskThreads(spec_);
+  if (haveConsolidated) {
+    consolidated_.emplace(Engine::load(in));
+    consolidated_->setThreads(threads);
+  }
   get(in, haveTest);
   if (haveTest) {
     engine_.emplace(Engine::load(in));
+    engine_->setThreads(threads);
     test_ = std::make_unique<CyclicTriaxialTest>(*engine_, in);
   }
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "Engine.h"
 #include "Error.h"
@@ -27,6 +28,11 @@ struct BenchOptions {
   double skin = 0.3;
   bool rolling = true;
   bool json = false;
+  int threads = 1;
+  std::int64_t particlesPerPart = EngineSettings{}.particlesPerPart;
+  std::int64_t parts = 0;
+  bool renumber = true;
+  bool shuffle = false;
   std::string exportPacking;
 };
 
@@ -59,6 +65,7 @@ Engine preparePacking(const BenchOptions& o, double& setupSeconds) {
   EngineSettings settings;
   settings.density = 1e13;
   settings.skinFactor = o.skin;
+  settings.particlesPerPart = 0;  // the packing is prepared unpartitioned; runDemBench partitions it
   ContactParams law;
   law.rolling = o.rolling;
   ContactParams compaction = law;
@@ -73,21 +80,44 @@ Engine preparePacking(const BenchOptions& o, double& setupSeconds) {
   compressIsotropically(engine, c);
   engine.setContactParams(law);
 
-  if (o.tile > 1) {
+  if (o.tile > 1 || o.shuffle) {
+    // Copies of the packing, m×m×m, added in creation order or (--shuffle) in a random order, the
+    // worst case for memory locality that renumbering repairs. Contact history starts from zero.
     const Mat3 h = engine.cell().h() * o.tile;
-    Engine big(PeriodicCell(h), settings, law);
+    EngineSettings bigSettings = settings;
+    bigSettings.renumber = o.renumber;
+    Engine big(PeriodicCell(h), bigSettings, law);
     const auto& p = engine.particles();
-    std::uint64_t id = 0;
+    std::vector<std::pair<Vec3, double>> all;
     for (int a = 0; a < o.tile; ++a)
       for (int b = 0; b < o.tile; ++b)
         for (int c3 = 0; c3 < o.tile; ++c3)
           for (std::size_t i = 0; i < p.size(); ++i)
-            big.addParticle(p.x[i] + engine.cell().h() * Vec3(a, b, c3), p.radius[i], id++);
+            all.emplace_back(p.x[i] + engine.cell().h() * Vec3(a, b, c3), p.radius[i]);
+    if (o.shuffle)
+      for (std::size_t i = all.size(); i > 1; --i)
+        std::swap(all[i - 1], all[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i)) % i]);
+    std::uint64_t id = 0;
+    for (const auto& [x, r] : all) big.addParticle(x, r, id++);
     setupSeconds = seconds(t0, std::chrono::steady_clock::now());
     return big;
   }
   setupSeconds = seconds(t0, std::chrono::steady_clock::now());
   return engine;
+}
+
+// FNV-1a of the whole saved state: equal hashes mean bit-identical runs (thread-count independence).
+std::string stateHash(const Engine& engine) {
+  std::ostringstream out;
+  engine.save(out);
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : out.str()) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  std::ostringstream hex;
+  hex << std::hex << h;
+  return hex.str();
 }
 
 int runDemBench(const BenchOptions& o) {
@@ -103,6 +133,11 @@ int runDemBench(const BenchOptions& o) {
     writePackingText(o.exportPacking, pk);
   }
   const double solidFraction = engine.solidVolume() / engine.cell().volume();
+  engine.setThreads(o.threads);
+  const auto tp = std::chrono::steady_clock::now();
+  engine.setPartitioning(o.particlesPerPart, o.parts);
+  engine.prepare();  // the first list build (and the partitioning of a large scene) is not timed
+  const double prepareSeconds = seconds(tp, std::chrono::steady_clock::now());
 
   // Constant-volume cyclic strain, CSA 0.2 %, f = 0.0083 Hz, first quarter cycle in compression.
   const double csa = 0.002, omega = 2 * M_PI * 0.0083;
@@ -140,6 +175,15 @@ int runDemBench(const BenchOptions& o) {
   j["rolling"] = o.rolling;
   j["skin_factor"] = o.skin;
   j["peak_rss_mb"] = peakRssMb();
+  j["threads"] = o.threads;
+  j["parts"] = engine.partCount();
+  j["cut_fraction"] = engine.cutFraction();
+  j["partitionings"] = engine.partitionings();
+  j["partition_s"] = engine.partitionSeconds();
+  j["prepare_s"] = prepareSeconds;
+  j["renumber"] = o.renumber;
+  j["shuffle"] = o.shuffle;
+  j["state_hash"] = stateHash(engine);
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -167,6 +211,15 @@ Action addBenchVerb(CLI::App& app) {
       ->check(CLI::Range(0.01, 2.0));
   dem->add_flag("!--no-rolling", o->rolling, "Cundall–Strack without rolling resistance");
   dem->add_option("--export-packing", o->exportPacking, "write the prepared packing (text) to this path");
+  dem->add_option("--threads", o->threads, "threads of a partitioned scene (results do not depend on it)")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  dem->add_option("--particles-per-part", o->particlesPerPart,
+                  "partition a scene of at least twice this many particles into N / this METIS parts (0: never)")
+      ->capture_default_str()->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+  dem->add_option("--parts", o->parts, "partition into exactly this many parts (0: from --particles-per-part)")
+      ->capture_default_str()->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 20));
+  dem->add_flag("!--no-renumber", o->renumber, "keep the particles in creation order (no Morton sort)");
+  dem->add_flag("--shuffle", o->shuffle, "create the particles in a random order (with --no-renumber: no locality)");
   dem->add_flag("--json", o->json, "print the result as JSON");
   return [o] { return runDemBench(*o); };
 }

@@ -19,6 +19,10 @@
 #   SGF_MPIRUN_ARGS   launcher options (default: --mca mpi_yield_when_idle 1, so that ranks sharing a
 #                     core, e.g. with --oversubscribe, yield when idle)
 #   SGF_NP            ranks (default: $SLURM_NTASKS)
+#   SGF_THREADS       cores per rank, for campaigns whose samples are cut into METIS parts (`sgf-mc check`
+#                     says so under "threads"; default $SLURM_CPUS_PER_TASK, else 1). Above 1 each rank
+#                     is bound to that many cores (--map-by slot:PE=T) and threads its tasks over them:
+#                     sbatch --ntasks=8 --cpus-per-task=4 ... Results do not depend on it.
 #   SGF_EXTRA_ARGS    more sgf-mc options (e.g. --retry-failed)
 #   SGF_REQUEUE       after an interruption: requeue (default), resubmit (sbatch this script again
 #                     with --dependency=afterany on this job), or none (e.g. in a prepared chain)
@@ -56,11 +60,13 @@ mpirun=${SGF_MPIRUN:-mpirun}
 read -r -a launcher_args <<< "${SGF_MPIRUN_ARGS:---mca mpi_yield_when_idle 1}"
 read -r -a extra_args <<< "${SGF_EXTRA_ARGS:-}"
 np=${SGF_NP:-${SLURM_NTASKS:-1}}
+threads=${SGF_THREADS:-${SLURM_CPUS_PER_TASK:-1}}
+if [ "$threads" -gt 1 ] 2> /dev/null; then launcher_args+=(--map-by "slot:PE=$threads"); fi
 args=("$campaign")
 [ -n "${SGF_OUTPUT:-}" ] && args+=(--output "$SGF_OUTPUT")
 args+=("${extra_args[@]}")
 
-echo "campaign.sbatch: job ${SLURM_JOB_ID:-?} (restart ${SLURM_RESTART_COUNT:-0}) on $(hostname): $np ranks, $campaign"
+echo "campaign.sbatch: job ${SLURM_JOB_ID:-?} (restart ${SLURM_RESTART_COUNT:-0}) on $(hostname): $np ranks x $threads cores, $campaign"
 
 interrupted=0
 pid=

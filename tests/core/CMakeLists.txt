@@ -7,3 +7,4 @@ sgf_unit_test(test_core_cyclic SOURCES test_cyclic_test.cc LIBS sgf_core LABELS 
 sgf_unit_test(test_core_psd SOURCES test_psd.cc LIBS sgf_core LABELS unit)
 sgf_unit_test(test_core_sample_generator SOURCES test_sample_generator.cc LIBS sgf_core LABELS unit)
 sgf_unit_test(test_core_stability SOURCES test_stability.cc LIBS sgf_core LABELS stability)
+sgf_unit_test(test_core_partition SOURCES test_partition.cc LIBS sgf_core LABELS unit)

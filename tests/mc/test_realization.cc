@@ -2,6 +2,8 @@
 // consolidation reach σ0 and e0; an unreachable e0 fails the realization with both void ratios named.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "Campaign.h"
 #include "RealizationRun.h"
 
@@ -40,6 +42,51 @@ TEST(Realization, UnreachableVoidRatioFailsTheRealizationNamingBoth) {
   EXPECT_NE(why.find("e0 = 0.45 is out of reach"), std::string::npos) << why;
   EXPECT_NE(why.find("at zero friction"), std::string::npos) << why;
   EXPECT_TRUE(run.result().tests.empty());
+}
+
+// A sample cut into 3 METIS parts (issue 11): the task's result is the same bit for bit on 1 and 2
+// threads, and when a 2-thread run is checkpointed mid-test and resumed on 1 thread.
+CampaignSpec partitioned(int threads) {
+  const std::string text = "schema: 1\ncampaign: {name: parts, seed: 5}\nmaterial: {file: ottawa_f65}\n"
+                           "sample: {cov: [0], realizations: 1, particles: 300}\n"
+                           "consolidation: {sigma0_kPa: 100, e0: 0.608}\n"
+                           "test: {csa_percent: [0.4], max_cycles: 3, time_scaling: frequency, "
+                           "target_inertial_number: 5.0e-3}\n"
+                           "numerics: {inertial_limit: 1.0e-2, particles_per_part: 100, threads: " +
+                           std::to_string(threads) + "}\n";
+  return parseCampaign("parts.yaml", text);
+}
+
+std::string resultBytes(const RealizationResult& r) {
+  RealizationResult copy = r;
+  copy.wallSeconds = 0;
+  for (TestRecord& t : copy.tests) t.result.wallSeconds = 0;
+  std::ostringstream out;
+  saveResult(out, copy);
+  return out.str();
+}
+
+TEST(Realization, PartitionedSampleGivesTheSameResultOnAnyThreadCountAndAcrossAResume) {
+  std::string reference;
+  for (const int threads : {1, 2}) {
+    RealizationRun run(partitioned(threads), TaskKey{0, 0, 0, {}});
+    while (!run.advance(5000)) {
+    }
+    ASSERT_TRUE(run.result().failure.empty()) << run.result().failure;
+    ASSERT_EQ(run.result().tests.size(), 1u);
+    EXPECT_GT(run.result().tests[0].result.cycles.size(), 0u);
+    if (threads == 1) reference = resultBytes(run.result());
+    else EXPECT_EQ(resultBytes(run.result()), reference);
+  }
+  RealizationRun first(partitioned(2), TaskKey{0, 0, 0, {}});
+  first.advance(0);     // sample and consolidation
+  first.advance(3000);  // into the test
+  std::stringstream checkpoint;
+  first.save(checkpoint);
+  RealizationRun resumed(partitioned(1), TaskKey{0, 0, 0, {}}, checkpoint);
+  while (!resumed.advance(5000)) {
+  }
+  EXPECT_EQ(resultBytes(resumed.result()), reference);
 }
 
 }  // namespace
