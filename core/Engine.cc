@@ -195,6 +195,13 @@ void Engine::indexCutContacts() {
       for (std::int32_t c = list_.rowStart[i]; c < list_.rowStart[i + 1]; ++c)
         if (static_cast<std::size_t>(list_.partner[c]) >= hi) cutInSlot_[fill[list_.partner[c]]++] = slot++;
   }
+  partTargetStart_.assign(parts + 1, 0);
+  cutTargets_.clear();
+  for (std::size_t q = 0; q < parts; ++q) {
+    for (std::size_t j = partBegin(q); j < partEnd(q); ++j)
+      if (cutInStart_[j + 1] > cutInStart_[j]) cutTargets_.push_back(static_cast<std::int32_t>(j));
+    partTargetStart_[q + 1] = static_cast<std::int32_t>(cutTargets_.size());
+  }
   cutForce_.assign(cut, Vec3::Zero());
   cutTorque_.assign(cut, Vec3::Zero());
   partSums_.assign(parts, PartSums{});
@@ -440,7 +447,7 @@ void Engine::computeForcesWith(double dt) {
           pairLoop<Rolling, Twisting, true>(lo, hi, dt, partSums_[q], cutForce_.data() + partCutStart_[q],
                                             cutTorque_.data() + partCutStart_[q]);
         },
-        [&](std::size_t q) { gatherCutContacts(partBegin(q), partEnd(q)); });
+        [&](std::size_t q) { gatherCutContacts(q); });
     for (const PartSums& s : partSums_) {
       total.moment += s.moment;
       total.friction += s.friction;
@@ -456,8 +463,10 @@ void Engine::computeForcesWith(double dt) {
   ledger_.rollingDissipation += total.rolling;
 }
 
-void Engine::gatherCutContacts(std::size_t lo, std::size_t hi) {
-  for (std::size_t j = lo; j < hi; ++j) {
+// Only the particles some cut contact arrives at (about a fifth at 6 % cut candidates) are touched.
+void Engine::gatherCutContacts(std::size_t part) {
+  for (std::int32_t k = partTargetStart_[part]; k < partTargetStart_[part + 1]; ++k) {
+    const std::int32_t j = cutTargets_[k];
     Vec3 f = p_.force[j], t = p_.torque[j];
     for (std::int32_t s = cutInStart_[j]; s < cutInStart_[j + 1]; ++s) {
       f += cutForce_[cutInSlot_[s]];

@@ -32,7 +32,7 @@ struct EngineSettings {
   // Large scenes (issue 11): a scene of at least 2·particlesPerPart particles is cut into
   // N / particlesPerPart METIS parts, which threads share out. The parts fix the order in which forces
   // are summed, so results depend on the scene and these settings, never on `threads`.
-  std::int64_t particlesPerPart = 20000;  // 0: never partition
+  std::int64_t particlesPerPart = 10000;  // 0: never partition
   std::int64_t parts = 0;                 // > 0: exactly this many parts, whatever the size
   double repartitionGrowth = 1.3;         // repartition when the cut fraction has grown by this factor
   int threads = 1;                        // threads of a partitioned scene (an execution setting, not state)
@@ -141,7 +141,7 @@ private:
   };
   template <bool Rolling, bool Twisting, bool Partitioned>
   void pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque);
-  void gatherCutContacts(std::size_t lo, std::size_t hi);
+  void gatherCutContacts(std::size_t part);
   void advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums);
   void advancePositions(std::size_t lo, std::size_t hi, double dt, PartSums& sums);
   std::size_t partBegin(std::size_t part) const { return partStart_.empty() ? 0 : partStart_[part]; }
@@ -188,6 +188,8 @@ private:
   std::vector<std::int32_t> partCutStart_;  // size parts + 1: each part's first cut slot
   std::vector<std::int32_t> cutInStart_;    // size N + 1: the cut slots whose partner is each particle
   std::vector<std::int32_t> cutInSlot_;     //   in slot order, which is candidate order
+  std::vector<std::int32_t> cutTargets_;    // the particles with arriving cut slots, by part
+  std::vector<std::int32_t> partTargetStart_;
   std::vector<Vec3> cutForce_, cutTorque_;  // per cut slot: force and torque on the partner
   std::vector<int> threadPartStart_;        // size threads + 1: contiguous runs of parts
   std::vector<PartSums> partSums_;

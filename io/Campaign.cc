@@ -406,7 +406,7 @@ void readNumerics(const MapReader& root, NumericsSpec& n) {
   n.inertialLimit = m.number("inertial_limit", 1e-3, Range::positive(1));
   n.inertialAction =
       m.choice("inertial_action", 0, {"warn", "fail"}) == 0 ? InertialAction::Warn : InertialAction::Fail;
-  n.particlesPerPart = m.integer("particles_per_part", 20000, 0, std::int64_t{1} << 40, "particles (0: never partition)");
+  n.particlesPerPart = m.integer("particles_per_part", 10000, 0, std::int64_t{1} << 40, "particles (0: never partition)");
   n.threads = 0;
   if (m.has("threads") && m.string("threads", "auto") != "auto") n.threads = m.integer("threads", 0, 1, 256, "threads, or auto");
 }

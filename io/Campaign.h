@@ -117,7 +117,7 @@ struct NumericsSpec {
   double skinFactor = 0.3;                // Verlet skin / mean radius [-]
   double inertialLimit = 1e-3;            // largest quasi-static inertial number [-]
   InertialAction inertialAction = InertialAction::Warn;
-  std::int64_t particlesPerPart = 20000;  // a sample of ≥ 2× this many particles is cut into METIS parts; 0 = never
+  std::int64_t particlesPerPart = 10000;  // a sample of ≥ 2× this many particles is cut into METIS parts; 0 = never
   std::int64_t threads = 0;               // threads per task of a partitioned sample; 0 = auto (the rank's CPUs)
 };
 

@@ -80,3 +80,9 @@ target_link_libraries(test_mc_stopping PRIVATE sgf_mc_fake GTest::gtest GTest::g
 add_dependencies(test_mc_stopping sgf-mc-fake)
 gtest_discover_tests(test_mc_stopping PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
                      DISCOVERY_TIMEOUT 30)
+
+# Issue 11: 1 rank x 2 threads and 2 ranks x 1 thread write the same store (partitioned samples).
+add_test(NAME test_mc_threads_farm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/threads_farm_test.sh $<TARGET_FILE:sgf-mc> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(test_mc_threads_farm PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2
+                     ENVIRONMENT "${SGF_MC_ROOT_ENV}")
