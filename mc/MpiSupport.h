@@ -22,7 +22,10 @@ class MpiSession {
     int ready = 0;
     MPI_Initialized(&ready);
     if (!ready) {
-      MPI_Init(nullptr, nullptr);
+      // Funneled: a task of a partitioned sample runs OpenMP threads (issue 11), and only the
+      // thread that called MPI_Init ever calls MPI.
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
       owner_ = true;
     }
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
