@@ -86,3 +86,8 @@ add_test(NAME test_mc_threads_farm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/threads_farm_test.sh $<TARGET_FILE:sgf-mc> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(test_mc_threads_farm PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2
                      ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# Every example campaign stays valid.
+add_test(NAME test_examples_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_check_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_examples_check PROPERTIES LABELS unit TIMEOUT 120)
