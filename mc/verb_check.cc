@@ -7,14 +7,28 @@
 #include "Campaign.h"
 #include "CampaignPlan.h"
 #include "CampaignStoreCheck.h"
+#include "Plan.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
+
+namespace {
+struct Layout {
+  int ranks = 1, threads = 1;
+};
+Layout farmLayout(int cores, std::size_t tasks, int parts) {
+  if (parts <= 1 || tasks >= static_cast<std::size_t>(cores)) return {cores, 1};
+  const int perTask = cores / static_cast<int>(std::max<std::size_t>(tasks, 1));
+  const int threads = std::max(1, std::min(parts, perTask));
+  return {std::max(1, cores / threads), threads};
+}
+}  // namespace
 
 Action addCheckVerb(CLI::App& app) {
   struct Options {
     std::string file, output;
     bool json = false;
+    int layoutCores = 0;
   };
   auto* check =
       app.add_subcommand("check", "Validate a campaign file and print its plan; runs nothing, writes nothing");
@@ -22,10 +36,24 @@ Action addCheckVerb(CLI::App& app) {
   check->add_option("campaign", o->file, "campaign file (YAML, schema 1; README.md lists every key)")->required();
   check->add_option("--output", o->output, "store path overriding campaign.output (relative to the working directory)");
   check->add_flag("--json", o->json, "print the plan, the resolved spec (SI units) and the cost as JSON");
+  check->add_option("--layout", o->layoutCores,
+                    "print only 'RANKS THREADS' for this many cores: how the job scripts split them between farm "
+                    "ranks and threads per task")
+      ->check(CLI::Range(1, 1 << 24));
   return [o] {
     const CampaignSpec spec = loadCampaign(o->file, LoadOptions{o->output});
-    const StoreState store = inspectStore(spec);
     const CampaignPlan plan = planCampaign(spec);
+    if (o->layoutCores > 0) {
+      // The farm is perfectly parallel while there are tasks for every core; threads (less than
+      // perfectly parallel) only take the cores that tasks cannot use.
+      // A calibration runs one point's seeds at a time; every other campaign its whole plan.
+      const std::size_t tasks =
+          spec.type == CampaignType::Calibrate ? spec.seedsPerPoint() : makeFarmPlan(spec).tasks.size();
+      const Layout l = farmLayout(o->layoutCores, tasks, plan.parts);
+      std::cout << l.ranks << " " << l.threads << "\n";
+      return 0;
+    }
+    const StoreState store = inspectStore(spec);
     std::cout << (o->json ? planJson(spec, plan, store) : planText(spec, plan, store));
     return 0;
   };

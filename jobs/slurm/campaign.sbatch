@@ -18,11 +18,12 @@
 #   SGF_MPIRUN        the MPI launcher (default: mpirun)
 #   SGF_MPIRUN_ARGS   launcher options (default: --mca mpi_yield_when_idle 1, so that ranks sharing a
 #                     core, e.g. with --oversubscribe, yield when idle)
-#   SGF_NP            ranks (default: $SLURM_NTASKS)
-#   SGF_THREADS       cores per rank, for campaigns whose samples are cut into METIS parts (`sgf-mc check`
-#                     says so under "threads"; default $SLURM_CPUS_PER_TASK, else 1). Above 1 each rank
-#                     is bound to that many cores (--map-by slot:PE=T) and threads its tasks over them:
-#                     sbatch --ntasks=8 --cpus-per-task=4 ... Results do not depend on it.
+#   SGF_NP            ranks (default: $SLURM_NTASKS, or the plan's layout, see SGF_THREADS)
+#   SGF_THREADS       cores per rank. Default: $SLURM_CPUS_PER_TASK when it is above 1, else chosen
+#                     from the plan (`sgf-mc check CAMPAIGN --layout CORES`): one rank per core while
+#                     there are tasks for every core, and for campaigns of few large samples (cut into
+#                     METIS parts) fewer ranks with several threads each. Above 1 each rank is bound to
+#                     that many cores (--map-by slot:PE=T). Results do not depend on it.
 #   SGF_EXTRA_ARGS    more sgf-mc options (e.g. --retry-failed)
 #   SGF_REQUEUE       after an interruption: requeue (default), resubmit (sbatch this script again
 #                     with --dependency=afterany on this job), or none (e.g. in a prepared chain)
@@ -59,8 +60,17 @@ fi
 mpirun=${SGF_MPIRUN:-mpirun}
 read -r -a launcher_args <<< "${SGF_MPIRUN_ARGS:---mca mpi_yield_when_idle 1}"
 read -r -a extra_args <<< "${SGF_EXTRA_ARGS:-}"
-np=${SGF_NP:-${SLURM_NTASKS:-1}}
-threads=${SGF_THREADS:-${SLURM_CPUS_PER_TASK:-1}}
+cores=$(( ${SLURM_NTASKS:-1} * ${SLURM_CPUS_PER_TASK:-1} ))
+if [ -n "${SGF_THREADS:-}" ]; then
+  threads=$SGF_THREADS
+  np=${SGF_NP:-$(( cores / threads > 0 ? cores / threads : 1 ))}
+elif [ -n "${SGF_NP:-}" ] || [ "${SLURM_CPUS_PER_TASK:-1}" -gt 1 ]; then
+  threads=${SLURM_CPUS_PER_TASK:-1}
+  np=${SGF_NP:-${SLURM_NTASKS:-1}}
+else
+  layout=$("$SGF_MC" check "$campaign" --layout "$cores" 2> /dev/null || echo "$cores 1")
+  read -r np threads <<< "$layout"
+fi
 if [ "$threads" -gt 1 ] 2> /dev/null; then launcher_args+=(--map-by "slot:PE=$threads"); fi
 args=("$campaign")
 [ -n "${SGF_OUTPUT:-}" ] && args+=(--output "$SGF_OUTPUT")

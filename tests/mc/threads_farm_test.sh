@@ -2,10 +2,9 @@
 # Issue 11 end to end: a campaign whose samples are cut into 3 METIS parts, run as 1 rank bound to
 # 2 cores (2 threads per task, `mpirun --map-by slot:PE=2`, as the job scripts do with SGF_THREADS)
 # and as 2 ranks of 1 thread. The stores must agree in every dataset but the wall times and the rank
-# count. Skipped (77) on a machine with fewer than 2 CPUs. Usage: threads_farm_test.sh SGF_MC MPIEXEC
+# count. Also `sgf-mc check --layout`. The runs are skipped (77) on a machine with fewer than 2 CPUs. Usage: threads_farm_test.sh SGF_MC MPIEXEC
 set -euo pipefail
 sgf=$1 mpiexec=$2
-if [ "$(nproc)" -lt 2 ]; then echo "threads_farm_test: fewer than 2 CPUs: skipped"; exit 77; fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cat > "$work/parts.yaml" << 'YAML'
@@ -18,6 +17,13 @@ test: {csa_percent: [0.4], max_cycles: 4, time_scaling: frequency, target_inerti
 numerics: {inertial_limit: 1.0e-2, particles_per_part: 100}
 checkpoint: {interval_s: 0}
 YAML
+# The job scripts' layout from the plan: 2 tasks of 3 parts on 8 cores are 2 ranks x 3 threads; on
+# 2 cores, or for a campaign of small samples, one rank per core.
+test "$("$sgf" check "$work/parts.yaml" --layout 8)" = "2 3"
+test "$("$sgf" check "$work/parts.yaml" --layout 2)" = "2 1"
+sed 's/particles_per_part: 100/particles_per_part: 1000/' "$work/parts.yaml" > "$work/small.yaml"
+test "$("$sgf" check "$work/small.yaml" --layout 8)" = "8 1"
+if [ "$(nproc)" -lt 2 ]; then echo "threads_farm_test: fewer than 2 CPUs: the runs are skipped"; exit 77; fi
 "$mpiexec" -n 1 --map-by slot:PE=2 "$sgf" "$work/parts.yaml" --output "$work/threads.h5" --no-summary \
   2> "$work/threads.err"
 cat "$work/threads.err"
