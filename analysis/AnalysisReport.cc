@@ -135,7 +135,7 @@ std::vector<TextTable> tables(const CampaignAnalysis& a) {
       heavyCensoring += n.censored > 0 && n.censored * 5 >= n.tests;
     }
     t.notes.push_back("N_U: cycles to " + std::string(a.nuCriterion == "p_ratio" ? "p ≤ 0.05·p0" : "δ ≤ δ_f") +
-                      ", interpolated between cycles, over the liquefied tests only; CI: t interval of the mean; KM "
+                      ", interpolated between cycles, over the liquefied tests only; CI: 95 % interval of the mean (log-normal, Cox), never below zero; KM "
                       "median: Kaplan–Meier, counting censored tests as surviving their last cycle.");
     t.notes.push_back("SW p: Shapiro–Wilk p-value of N_U and of ln N_U (H0: normal; small p rejects it).");
     if (cellsTested)

@@ -11,6 +11,7 @@ add_library(sgf_analysis STATIC
   MorrisDesign.cc
   MorrisAnalysis.cc
   SimplexCalibration.cc
+  GaussNewtonCalibration.cc
 )
 # `sgf-mc analyze`: a store reduced to tables, fatigue-line ensembles and the report.
 target_sources(sgf_analysis PRIVATE CampaignAnalysis.cc AnalysisReport.cc MorrisCampaign.cc ConvergenceStudy.cc StoppingRule.cc)

@@ -24,9 +24,10 @@ CellStatistics statisticsOf(std::vector<double> values) {
   CellStatistics c;
   c.values = std::move(values);
   c.summary = summarize(c.values);
-  c.meanInterval = meanConfidenceInterval(c.values);
-  c.normality = normalityOfRawAndLog(c.values);
   const bool positive = std::all_of(c.values.begin(), c.values.end(), [](double x) { return x > 0; });
+  // N_U and θ are positive and skewed: their interval comes from the log-normal model, never below zero.
+  c.meanInterval = positive ? positiveMeanInterval(c.values) : meanConfidenceInterval(c.values);
+  c.normality = normalityOfRawAndLog(c.values);
   if (c.values.size() >= 2 && positive) c.logNormal = fitLogNormal(c.values);
   return c;
 }

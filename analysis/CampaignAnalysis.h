@@ -57,7 +57,7 @@ struct AnalyzedTest {
 struct CellStatistics {
   std::vector<double> values;
   Summary summary;                // n = 0 when empty
-  Interval meanInterval;          // t interval of the mean (NaN bounds for n < 2)
+  Interval meanInterval;          // 95 % interval of the mean: log-normal (Cox) for positive values, else t; NaN for n < 2
   NormalityReport normality;      // on raw and log values (invalid for small n)
   LogNormalFit logNormal;         // n = 0 when not fitted (n < 2 or a value ≤ 0)
 };

@@ -229,6 +229,20 @@ std::string findOnPath(const std::string& program) {
   return "";
 }
 
+std::string runGnuplotScript(const std::string& dir, const std::string& script) {
+  const std::string gnuplot = findOnPath("gnuplot");
+  if (gnuplot.empty()) return "gnuplot not found on PATH (install gnuplot-nox): " + script + " kept";
+  const fs::path d = fs::absolute(dir.empty() ? "." : dir);
+  const std::string logName = script + ".log";
+  const int rc = runIn(gnuplot, d, script, logName);
+  std::error_code ec;
+  const bool hasLog = fs::exists(d / logName, ec) && fs::file_size(d / logName, ec) > 0;
+  const std::string said = hasLog ? firstLines(d / logName, 3) : "";
+  if (!hasLog) fs::remove(d / logName, ec);
+  if (rc != 0) return "gnuplot failed on " + (d / script).string() + (said.empty() ? "" : ": " + said);
+  return "";
+}
+
 std::string gnuplotLiteral(const std::string& text) {
   std::string out;
   for (char c : text) {

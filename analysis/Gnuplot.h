@@ -50,6 +50,10 @@ struct PlotFiles {
 /// and says so in `message`.
 PlotFiles writePlot(const Plot& plot, const std::string& dir, const std::string& stem);
 
+/// Runs gnuplot on DIR/SCRIPT with DIR as its working directory (no shell: paths are never quoted into a
+/// command line), its output into DIR/SCRIPT.log when it said anything. Returns "" on success, else why not.
+std::string runGnuplotScript(const std::string& dir, const std::string& script);
+
 /// The first executable `program` in the directories of $PATH, or "" (also when PATH is unset).
 std::string findOnPath(const std::string& program);
 

@@ -109,6 +109,16 @@ double trampoline(const gsl_vector* x, void* raw) {
 
 }  // namespace
 
+void selectBest(CalibrationResult& out) {
+  out.best = -1;
+  for (const CalibrationEvaluation& e : out.history)
+    if (out.best < 0 || e.objective < out.history[out.best].objective) out.best = e.index;
+  if (out.best >= 0) {
+    out.bestParameters = out.history[out.best].parameters;
+    out.bestObjective = out.history[out.best].objective;
+  }
+}
+
 const PointResult* EvaluationCache::find(const std::vector<double>& parameters) const {
   const auto it = map_.find(key(parameters));
   return it == map_.end() ? nullptr : &it->second;
@@ -273,12 +283,7 @@ CalibrationResult SimplexCalibration::run(const Evaluator& evaluate, EvaluationC
     }
   }
 
-  for (const CalibrationEvaluation& e : out.history)
-    if (out.best < 0 || e.objective < out.history[out.best].objective) out.best = e.index;
-  if (out.best >= 0) {
-    out.bestParameters = out.history[out.best].parameters;
-    out.bestObjective = out.history[out.best].objective;
-  }
+  selectBest(out);
   return out;
 }
 

@@ -105,6 +105,9 @@ struct CalibrationResult {
   int evaluatorPoints = 0;            // points it evaluated (cache misses) in this run
 };
 
+/// Sets best, bestParameters and bestObjective from the history (the first of equal lowest objectives).
+void selectBest(CalibrationResult& result);
+
 class SimplexCalibration {
 public:
   /// Evaluates a batch of physical parameter vectors and returns one PointResult per point, with one

@@ -72,6 +72,25 @@ Summary summarize(const std::vector<double>& x) {
   return s;
 }
 
+Interval positiveMeanInterval(const std::vector<double>& x, double level) {
+  Interval ci = meanConfidenceInterval(x, level);
+  const std::size_t n = x.size();
+  const bool positive = std::all_of(x.begin(), x.end(), [](double v) { return v > 0; });
+  if (n < 2 || !positive) {
+    ci.lo = ci.hi = kNaN;
+    return ci;
+  }
+  std::vector<double> y(n);
+  for (std::size_t i = 0; i < n; ++i) y[i] = std::log(x[i]);
+  const double m = gsl_stats_mean(y.data(), 1, n), s2 = gsl_stats_variance_m(y.data(), 1, n, m);
+  const double nn = static_cast<double>(n);
+  const double se = std::sqrt(s2 / nn + s2 * s2 / (2 * (nn - 1)));
+  const double t = gsl_cdf_tdist_Pinv(0.5 * (1 + level), nn - 1);
+  ci.lo = std::exp(m + s2 / 2 - t * se);
+  ci.hi = std::exp(m + s2 / 2 + t * se);
+  return ci;
+}
+
 double quantile(const std::vector<double>& x, double p) {
   requireFinite(x, "quantile");
   if (!(p >= 0 && p <= 1)) badInput("quantile: probability must lie in [0, 1]");

@@ -48,6 +48,12 @@ struct Interval {
 /// x̄ ± t_{(1+level)/2, n−1}·sd/√n. NaN bounds for n < 2.
 Interval meanConfidenceInterval(const std::vector<double>& x, double level = 0.95);
 
+/// The interval of the mean of a positive quantity (N_U, θ) under a log-normal model, Cox's method:
+/// with y = ln x, exp(ȳ + s²/2 ± t_{(1+level)/2, n−1}·sqrt(s²/n + s⁴/(2(n−1)))). It never reaches below zero,
+/// where a t interval of a skewed positive sample does at small n. The estimate is the sample mean. NaN
+/// bounds for n < 2 or any x ≤ 0 (then use meanConfidenceInterval).
+Interval positiveMeanInterval(const std::vector<double>& x, double level = 0.95);
+
 /// Any statistic of a sample, e.g. [](const std::vector<double>& v) { return summarize(v).cov; }.
 using SampleStatistic = std::function<double(const std::vector<double>&)>;
 

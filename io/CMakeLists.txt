@@ -19,6 +19,12 @@ foreach(material ${SGF_MATERIAL_FILES})
   get_filename_component(name ${material} NAME)
   configure_file(${material} ${CMAKE_BINARY_DIR}/materials/${name} COPYONLY)
 endforeach()
+# Built-in contact laws (`contact: {file: ottawa_f65_leap}`), the same way.
+file(GLOB SGF_LAW_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/materials/laws/*.yaml)
+foreach(law ${SGF_LAW_FILES})
+  get_filename_component(name ${law} NAME)
+  configure_file(${law} ${CMAKE_BINARY_DIR}/materials/laws/${name} COPYONLY)
+endforeach()
 
 # ParaView export of samples.
 target_sources(sgf_io PRIVATE VtkExport.cc)

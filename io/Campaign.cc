@@ -34,20 +34,21 @@ const yaml::KeyIndex kSchema = {
     {"campaign", {"name", "type", "seed", "output"}},
     {"morris", {"parameters", "trajectories", "levels", "selection", "candidates", "seeds"}},
     {"calibrate",
-     {"parameters", "targets", "seeds", "max_evaluations", "size_tolerance", "initial_step", "censored"}},
+     {"parameters", "targets", "seeds", "max_evaluations", "size_tolerance", "initial_step", "censored", "method",
+      "trust_radius"}},
     {"convergence", {"settings", "seeds"}},
     {"material", {"file", "name", "psd", "specific_gravity", "e_max", "e_min"}},
     {"sample",
      {"cov", "realizations", "particles", "cell_policy", "cell_size_mm", "drawing", "d_fines_mm",
       "cloud_solid_fraction", "target_standard_error", "min_realizations"}},
     {"contact",
-     {"law", "k_per_m", "young_modulus_MPa", "combination", "shear_ratio", "friction_deg", "rolling", "alpha_r",
+     {"file", "law", "k_per_m", "young_modulus_MPa", "combination", "shear_ratio", "friction_deg", "rolling", "alpha_r",
       "eta_r", "twisting", "alpha_tw", "eta_tw"}},
     {"consolidation",
      {"sigma0_kPa", "e0", "initial_friction_deg", "friction_factor", "friction_step_deg", "min_friction_deg",
       "rolling_during_compression", "pressure_tolerance", "unbalanced_tolerance", "max_strain_per_step", "max_steps"}},
     {"test",
-     {"csa_percent", "frequency_Hz", "time_scaling", "target_inertial_number", "max_cycles", "cycles_after_first",
+     {"csa_percent", "frequency_Hz", "time_scaling", "target_inertial_number", "scale_each_csa", "max_cycles", "cycles_after_first",
       "delta_f", "p_ratio", "nu_criterion", "fractional_nu"}},
     {"numerics",
      {"density_kg_m3", "damping", "time_step_factor", "fixed_time_step_s", "skin_factor", "inertial_limit",
@@ -63,6 +64,8 @@ const std::vector<std::string>& keysOf(const std::string& section) {
 }
 
 const std::vector<std::string> kMaterialFileKeys = {"name", "psd", "specific_gravity", "e_max", "e_min"};
+// A contact-law file (io/materials/laws/NAME.yaml): a name, free provenance, and a contact map.
+const std::vector<std::string> kLawFileKeys = {"name", "description", "provenance", "contact"};
 constexpr const char* kBuiltinDefault = "ottawa_f65";
 constexpr std::size_t kMaxSieves = 1000, kMaxCovLevels = 1000, kMaxCsa = 100;
 
@@ -83,11 +86,11 @@ fs::path executableDir() {
   return ec ? fs::path() : exe.parent_path();
 }
 
-std::vector<std::string> builtinNames() {
+std::vector<std::string> builtinNames(const std::string& sub = "") {
   std::set<std::string> names;
   for (const std::string& dir : builtinMaterialDirs()) {
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec))
+    for (const auto& e : fs::directory_iterator(fs::path(dir) / sub, ec))
       if (e.path().extension() == ".yaml") names.insert(e.path().stem().string());
   }
   return {names.begin(), names.end()};
@@ -329,21 +332,74 @@ void readSample(const MapReader& root, CampaignSpec& spec) {
              "a cloud looser than the consolidated sample");
 }
 
-void readContact(const MapReader& root, ContactSpec& c) {
+// The contact keys of one map, each falling back to the value `c` already holds (the defaults, or a law file's).
+void readContactBody(const MapReader& m, ContactSpec& c) {
+  c.law = m.choice("law", c.law == StiffnessLaw::PressureScaled ? 0 : 1, {"pressure_scaled", "young"}) == 0
+              ? StiffnessLaw::PressureScaled
+              : StiffnessLaw::Young;
+  c.k = m.number("k_per_m", c.k, Range::positive(1e15, "1/m"));
+  c.youngModulus = 1e6 * m.number("young_modulus_MPa", c.youngModulus / 1e6, Range::positive(1e7, "MPa"));
+  c.combination = m.choice("combination", c.combination == StiffnessCombination::Series ? 0 : 1,
+                           {"series", "harmonic_mean"}) == 0
+                      ? StiffnessCombination::Series
+                      : StiffnessCombination::HarmonicMean;
+  c.shearRatio = m.number("shear_ratio", c.shearRatio, Range::positive(1));
+  c.frictionDeg = m.number("friction_deg", c.frictionDeg, Range::closed(0, 89, "degrees"));
+  c.rolling = m.boolean("rolling", c.rolling);
+  c.alphaR = m.number("alpha_r", c.alphaR, Range::closed(0, 100));
+  c.etaR = m.number("eta_r", c.etaR, Range::closed(0, 10));
+  c.twisting = m.boolean("twisting", c.twisting);
+  c.alphaTw = m.number("alpha_tw", c.alphaTw, Range::closed(0, 100));
+  c.etaTw = m.number("eta_tw", c.etaTw, Range::closed(0, 10));
+}
+
+// contact.file names a law (a built-in name from io/materials/laws/, or a path beside the campaign) whose
+// values the campaign's other contact keys may override.
+void readContactFile(const MapReader& m, const std::string& campaignPath, ContactSpec& c) {
+  const std::string file = m.string("file", "");
+  const bool builtin = file.find('/') == std::string::npos && file.find('.') == std::string::npos;
+  std::string resolved;
+  if (builtin) {
+    for (const std::string& dir : builtinMaterialDirs()) {
+      const fs::path p = fs::path(dir) / "laws" / (file + ".yaml");
+      std::error_code ec;
+      if (fs::is_regular_file(p, ec)) { resolved = displayPath(p); break; }
+    }
+    if (resolved.empty()) {
+      const std::vector<std::string> names = builtinNames("laws");
+      std::string hint;
+      if (auto near = yaml::nearest(file, names)) hint = "did you mean '" + *near + "'?";
+      m.failAt("file", yaml::quoted(file) + " is not a built-in contact law",
+               "a YAML law file relative to the campaign's folder, or a built-in name: " +
+                   (names.empty() ? std::string("none installed") : yaml::joinChoices(names)),
+               hint);
+    }
+  } else {
+    resolved = displayPath(besideCampaign(campaignPath, file));
+    std::error_code ec;
+    if (!fs::exists(resolved, ec))
+      m.failAt("file", yaml::quoted(file, 200) + " does not exist (looked for " + yaml::shorten(resolved, 200) + ")",
+               "a YAML law file relative to the campaign's folder, or a built-in name");
+  }
+  const Document doc = yaml::readYamlFile(resolved, "contact law file");
+  if (doc.root.isNull()) yaml::fail(doc, doc.root.mark, "", "the contact law file is empty", "a map with 'contact'");
+  const MapReader top(doc, &doc.root, "", kLawFileKeys);
+  if (!top.has("contact")) top.failAt("contact", "is missing", "a contact map with the keys of a campaign's contact section");
+  std::vector<std::string> keys = keysOf("contact");
+  keys.erase(std::find(keys.begin(), keys.end(), "file"));
+  readContactBody(top.section("contact", keys), c);
+  c.lawName = top.string("name", fs::path(file).stem().string());
+  c.lawSource = resolved;
+}
+
+void readContact(const MapReader& root, const std::string& campaignPath, ContactSpec& c) {
   const MapReader m = root.section("contact", keysOf("contact"));
-  c.law = m.choice("law", 0, {"pressure_scaled", "young"}) == 0 ? StiffnessLaw::PressureScaled : StiffnessLaw::Young;
-  c.k = m.number("k_per_m", 2e7, Range::positive(1e15, "1/m"));
-  c.youngModulus = 1e6 * m.number("young_modulus_MPa", 200, Range::positive(1e7, "MPa"));
-  c.combination = m.choice("combination", 0, {"series", "harmonic_mean"}) == 0 ? StiffnessCombination::Series
-                                                                               : StiffnessCombination::HarmonicMean;
-  c.shearRatio = m.number("shear_ratio", 0.2, Range::positive(1));
-  c.frictionDeg = m.number("friction_deg", 15, Range::closed(0, 89, "degrees"));
-  c.rolling = m.boolean("rolling", true);
-  c.alphaR = m.number("alpha_r", 3, Range::closed(0, 100));
-  c.etaR = m.number("eta_r", 0.1, Range::closed(0, 10));
-  c.twisting = m.boolean("twisting", false);
-  c.alphaTw = m.number("alpha_tw", 1, Range::closed(0, 100));
-  c.etaTw = m.number("eta_tw", 0.1, Range::closed(0, 10));
+  if (m.has("file")) {
+    readContactFile(m, campaignPath, c);
+    for (const std::string& key : keysOf("contact"))
+      if (key != "file" && m.has(key)) c.overridden.push_back(key);
+  }
+  readContactBody(m, c);
 }
 
 void readConsolidation(const MapReader& root, ConsolidationSpec& c) {
@@ -381,6 +437,9 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
   t.frequency = m.number("frequency_Hz", 0.0083, Range::positive(1e6, "Hz"));
   t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", 0, {"none", "frequency", "density"}));
   t.targetInertialNumber = m.number("target_inertial_number", 1e-3, Range::positive(1));
+  t.scaleEachCsa = m.boolean("scale_each_csa", false);
+  if (t.scaleEachCsa && t.timeScaling == TimeScaling::None)
+    m.failAt("scale_each_csa", "has no effect with test.time_scaling: none", "test.time_scaling: frequency or density");
   t.maxCycles = m.integer("max_cycles", 200, 1, 100'000, "cycles");
   t.cyclesAfterFirst = m.integer("cycles_after_first", 3, 0, 100'000, "cycles");
   t.deltaF = m.number("delta_f", 0.05, Range{0, 1, true, true, ""});
@@ -594,7 +653,7 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
   const MapReader m = root.section("calibrate", keysOf("calibrate"));
   CalibrateSpec& d = spec.calibrate;
   d.parameters = readPointParameters(m, spec, true);
-  const std::string accepted = "a list of {csa_percent, cycles, weight} maps with distinct CSAs";
+  const std::string accepted = "a list of {csa_percent, cycles, weight, csr, csr_weight, max_cycles} maps with distinct CSAs";
   const Node* list = m.list("targets", kMaxCsa, accepted);
   if (!list) m.failAt("targets", "is missing", accepted);
   if (testGaveCsa)
@@ -603,18 +662,27 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
   spec.test.csa.clear();
   for (std::size_t i = 0; i < list->items.size(); ++i) {
     const std::string path = item(m.keyPath("targets"), i);
-    const MapReader t(m.document(), &list->items[i], path, {"csa_percent", "cycles", "weight"}, list->items[i].mark);
+    const MapReader t(m.document(), &list->items[i], path,
+                      {"csa_percent", "cycles", "weight", "csr", "csr_weight", "max_cycles"}, list->items[i].mark);
     CalibrationTargetSpec x;
     if (!t.has("csa_percent") || !t.has("cycles")) t.failAt(t.has("cycles") ? "csa_percent" : "cycles", "is missing", accepted);
     x.csa = 1e-2 * t.number("csa_percent", 0, Range{0, 10, true, false, "%"});
     x.cycles = t.number("cycles", 0, Range::positive(1e6, "cycles"));
     x.weight = t.number("weight", 1, Range::closed(0, 1e6));
+    x.csr = t.number("csr", 0, Range{0, 10, true, false, ""});
+    x.csrWeight = t.number("csr_weight", x.csr > 0 ? 1 : 0, Range::closed(0, 1e6));
+    if (x.csrWeight > 0 && !(x.csr > 0)) t.failAt("csr_weight", "is given without csr", "csr: the CSR to match, in (0, 10]");
+    x.maxCycles = t.integer("max_cycles", spec.test.maxCycles, 1, spec.test.maxCycles, "cycles");
+    if (static_cast<double>(x.maxCycles) <= x.cycles)
+      t.failAt("max_cycles", std::to_string(x.maxCycles) + " is not above the target's cycles " + yaml::formatNumber(x.cycles),
+               "a cap above the target (a test censored below its target tells the optimiser nothing)");
     for (double csa : spec.test.csa)
       if (csa == x.csa) t.failAt("csa_percent", "repeats an earlier target's CSA", accepted);
     if (static_cast<double>(spec.test.maxCycles) <= x.cycles)
       t.failAt("cycles", yaml::formatNumber(x.cycles) + " is not below test.max_cycles = " + std::to_string(spec.test.maxCycles),
                "targets below the cycle cap (raise test.max_cycles)");
     spec.test.csa.push_back(x.csa);
+    spec.test.csaMaxCycles.push_back(x.maxCycles);
     d.targets.push_back(x);
   }
   d.seeds = m.integer("seeds", 2, 1, 1000);
@@ -622,6 +690,9 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
   d.sizeTolerance = m.number("size_tolerance", 1e-3, Range::positive(10));
   d.initialStep = m.number("initial_step", 0.2, Range{0, 1, true, true, ""});
   d.censoredAsCap = m.choice("censored", 0, {"as_cap", "penalty"}) == 0;
+  d.method = m.choice("method", 0, {"simplex", "gauss_newton"}) == 0 ? CalibrationMethod::Simplex
+                                                                       : CalibrationMethod::GaussNewton;
+  d.trustRadius = m.number("trust_radius", 0.15, Range{0, 1, true, true, ""});
 }
 
 CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
@@ -645,7 +716,7 @@ CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
   spec.material = readMaterial(root, spec.sourcePath);
   readConsolidation(root, spec.consolidation);
   readSample(root, spec);
-  readContact(root, spec.contact);
+  readContact(root, spec.sourcePath, spec.contact);
   readNumerics(root, spec.numerics);
   readTest(root, spec.numerics, spec.test);
   const MapReader testSection = root.section("test", keysOf("test"));
@@ -756,6 +827,8 @@ CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa) {
   out.pressureRatio = t.pressureRatio;
   out.cyclesAfterFirst = static_cast<int>(t.cyclesAfterFirst);
   out.cycleCap = static_cast<int>(t.maxCycles);
+  for (std::size_t c = 0; c < t.csa.size() && c < t.csaMaxCycles.size(); ++c)
+    if (t.csa[c] == csa) out.cycleCap = static_cast<int>(t.csaMaxCycles[c]);
   out.inertialLimit = spec.numerics.inertialLimit;
   out.refuseAboveInertialLimit = spec.numerics.inertialAction == InertialAction::Fail;
   return out;

@@ -80,6 +80,9 @@ struct ContactSpec {
   double alphaR = 3, etaR = 0.1;          // [-]
   bool twisting = false;
   double alphaTw = 1, etaTw = 0.1;        // [-]
+  std::string lawName;                    // the named law file the values came from ("" = the campaign alone)
+  std::string lawSource;                  // its path
+  std::vector<std::string> overridden;    // keys the campaign set over the law file's values
 };
 
 struct ConsolidationSpec {
@@ -101,7 +104,9 @@ struct CyclicTestSpec {
   double frequency = 0.0083;              // [Hz]
   TimeScaling timeScaling = TimeScaling::None;
   double targetInertialNumber = 1e-3;     // [-], for timeScaling != None
+  bool scaleEachCsa = false;              // each CSA scaled to the target on its own (else the largest)
   std::int64_t maxCycles = 200;
+  std::vector<std::int64_t> csaMaxCycles;  // a cap per CSA (calibrate targets' max_cycles); empty: maxCycles
   std::int64_t cyclesAfterFirst = 3;      // cycles run after the first criterion is met
   double deltaF = 0.05;                   // δ_f [-]
   double pressureRatio = 0.05;            // p/p0 [-]
@@ -156,7 +161,13 @@ struct CalibrationTargetSpec {
   double csa = 0;                         // [-] (0.002 = 0.2 %)
   double cycles = 0;                      // N_U to match
   double weight = 1;
+  double csr = 0;                         // CSR to match (0: none)
+  double csrWeight = 0;                   // on the squared relative CSR error (default 1 when csr is given)
+  std::int64_t maxCycles = 0;             // this target's cycle cap (0: test.max_cycles): a test ends once
+                                          // its evaluation is decided
 };
+
+enum class CalibrationMethod { Simplex, GaussNewton };
 
 struct CalibrateSpec {                    // campaign.type: calibrate (METHOD.md §8)
   std::vector<PointParameter> parameters;
@@ -166,6 +177,8 @@ struct CalibrateSpec {                    // campaign.type: calibrate (METHOD.md
   double sizeTolerance = 1e-3;            // simplex size (transformed coordinates) at which it stops
   double initialStep = 0.2;               // of each parameter's transformed range
   bool censoredAsCap = true;              // a censored test counts as N_U = cap, else as a failure penalty
+  CalibrationMethod method = CalibrationMethod::Simplex;
+  double trustRadius = 0.15;              // gauss_newton: initial step, as a fraction of each transformed range
 };
 
 /// The numerical settings an error-against-run-time study varies (campaign.type: convergence), as

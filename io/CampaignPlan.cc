@@ -102,29 +102,39 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
   plan.minRadius = plan.sizeScale * spec.material.sieveSize.front() / 2;
   plan.d50 = plan.sizeScale * targetPsd(spec).d50();
 
-  // Time scaling picks f (or ρ) so that the largest CSA reaches the target inertial number; every test
-  // then shares one loading, as in the paper's constant-frequency tests.
+  // Time scaling picks f (or ρ) so that the largest CSA reaches the target inertial number, and every
+  // test shares that loading, as in the paper's constant-frequency tests; with test.scale_each_csa every
+  // CSA reaches the target on its own, so a small amplitude costs no more steps per cycle than it needs.
   const CyclicTestSpec& t = spec.test;
   const double sigma0 = spec.consolidation.sigma0;
   const double csaMax = *std::max_element(t.csa.begin(), t.csa.end());
-  plan.frequency = t.frequency;
-  plan.testDensity = spec.numerics.density;
-  if (t.timeScaling == TimeScaling::Frequency)
-    plan.frequency = t.targetInertialNumber / (2 * M_PI * csaMax * plan.d50 * std::sqrt(plan.testDensity / sigma0));
-  else if (t.timeScaling == TimeScaling::Density)
-    plan.testDensity = sigma0 * std::pow(t.targetInertialNumber / (2 * M_PI * csaMax * plan.frequency * plan.d50), 2);
-  for (double csa : t.csa)
-    plan.peakInertialNumber.push_back(csa * 2 * M_PI * plan.frequency * plan.d50 *
-                                      std::sqrt(plan.testDensity / sigma0));
-
-  // METHOD.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
   const ContactParams law = contactParams(spec);
   const double r = plan.minRadius;
-  plan.timeStep = spec.numerics.fixedTimeStep > 0 ? spec.numerics.fixedTimeStep
-                                                  : spec.numerics.timeStepFactor * r *
-                                                        std::sqrt(2 * r * plan.testDensity / particleStiffness(law, r)) /
-                                                        rotationalTimeStepDivisor(law);
-  plan.stepsPerCycle = 1 / (plan.frequency * plan.timeStep);
+  for (double csa : t.csa) {
+    const double scaled = t.scaleEachCsa ? csa : csaMax;
+    double f = t.frequency, rho = spec.numerics.density;
+    if (t.timeScaling == TimeScaling::Frequency)
+      f = t.targetInertialNumber / (2 * M_PI * scaled * plan.d50 * std::sqrt(rho / sigma0));
+    else if (t.timeScaling == TimeScaling::Density)
+      rho = sigma0 * std::pow(t.targetInertialNumber / (2 * M_PI * scaled * f * plan.d50), 2);
+    // METHOD.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
+    const double dt = spec.numerics.fixedTimeStep > 0
+                          ? spec.numerics.fixedTimeStep
+                          : spec.numerics.timeStepFactor * r * std::sqrt(2 * r * rho / particleStiffness(law, r)) /
+                                rotationalTimeStepDivisor(law);
+    plan.csaFrequency.push_back(f);
+    plan.csaDensity.push_back(rho);
+    plan.csaTimeStep.push_back(dt);
+    plan.csaStepsPerCycle.push_back(1 / (f * dt));
+    plan.peakInertialNumber.push_back(csa * 2 * M_PI * f * plan.d50 * std::sqrt(rho / sigma0));
+    if (csa == csaMax) {
+      plan.frequency = f;
+      plan.testDensity = rho;
+      plan.timeStep = dt;
+    }
+  }
+  plan.stepsPerCycle = 0;
+  for (double n : plan.csaStepsPerCycle) plan.stepsPerCycle += n / static_cast<double>(plan.csaStepsPerCycle.size());
   plan.maxCycles = static_cast<double>(t.maxCycles);
   plan.typicalCycles = std::min(kTypicalCycles, plan.maxCycles);
   const double perCycle = static_cast<double>(plan.tests) * plan.particles * plan.stepsPerCycle;
@@ -179,7 +189,8 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
       << ", x " << plural(spec.seedsPerPoint(), "seed") << " (the same samples at every setting) = "
       << plural(plan.samples, "sample") << "\n";
   } else if (spec.type == CampaignType::Calibrate) {
-    o << "  samples:       a budget of " << spec.points() << " Nelder-Mead evaluations x " << plural(spec.seedsPerPoint(), "seed")
+    o << "  samples:       a budget of " << spec.points()
+      << (spec.calibrate.method == CalibrationMethod::Simplex ? " Nelder-Mead" : " Gauss-Newton") << " evaluations x " << plural(spec.seedsPerPoint(), "seed")
       << " (the same samples at every point) = at most " << plural(plan.samples, "sample") << "\n";
   } else if (spec.sample.realizationsPerLevel.empty()) {
     o << "  samples:       " << plural(plan.covLevels, "COV level") << " (" << yaml::joinChoices(covs, ", ") << ") x "
@@ -211,13 +222,28 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   o << " (" << toString(k.combination) << "), shear ratio " << num(k.shearRatio) << ", friction " << num(k.frictionDeg)
     << " deg, rolling " << (k.rolling ? "alpha_r " + num(k.alphaR) + " eta_r " + num(k.etaR) : "off") << ", twisting "
     << (k.twisting ? "alpha_tw " + num(k.alphaTw) + " eta_tw " + num(k.etaTw) : "off") << "\n";
+  if (!k.lawName.empty())
+    o << "                 law " << k.lawName << " (" << k.lawSource << ")"
+      << (k.overridden.empty() ? std::string() : ", the campaign overrides " + yaml::joinChoices(k.overridden, ", "))
+      << "\n";
 
   std::vector<std::string> inertial;
   for (double i : plan.peakInertialNumber) inertial.push_back(num(i, 2));
-  o << "  cyclic test:   f " << num(plan.frequency) << " Hz, density " << num(plan.testDensity) << " kg/m^3";
-  if (t.timeScaling != TimeScaling::None)
-    o << " (" << toString(t.timeScaling) << " scaled to inertial number " << num(t.targetInertialNumber)
-      << " at the largest CSA)";
+  if (t.scaleEachCsa) {
+    std::vector<std::string> each;
+    for (std::size_t c = 0; c < t.csa.size(); ++c)
+      each.push_back(num(100 * t.csa[c]) + " %: " +
+                     (t.timeScaling == TimeScaling::Frequency ? num(plan.csaFrequency[c]) + " Hz"
+                                                              : num(plan.csaDensity[c]) + " kg/m^3"));
+    o << "  cyclic test:   " << (t.timeScaling == TimeScaling::Frequency ? "f" : "density") << " per CSA ("
+      << yaml::joinChoices(each, ", ") << "), " << toString(t.timeScaling) << " scaled to inertial number "
+      << num(t.targetInertialNumber) << " at each CSA";
+  } else {
+    o << "  cyclic test:   f " << num(plan.frequency) << " Hz, density " << num(plan.testDensity) << " kg/m^3";
+    if (t.timeScaling != TimeScaling::None)
+      o << " (" << toString(t.timeScaling) << " scaled to inertial number " << num(t.targetInertialNumber)
+        << " at the largest CSA)";
+  }
   o << "; peak inertial number " << yaml::joinChoices(inertial, ", ") << " (limit " << num(n.inertialLimit) << ", "
     << toString(n.inertialAction) << ")\n";
   const bool tooFast = std::any_of(plan.peakInertialNumber.begin(), plan.peakInertialNumber.end(),
@@ -263,7 +289,8 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   o << "  rough cost:    time step " << num(plan.timeStep) << " s ("
     << (n.fixedTimeStep > 0 ? std::string("fixed")
                             : "c " + num(n.timeStepFactor) + ", r_min " + num(plan.minRadius * 1e3) + " mm")
-    << "), " << count(plan.stepsPerCycle) << " steps per cycle\n";
+    << "), " << count(plan.stepsPerCycle) << " steps per cycle" << (t.scaleEachCsa ? " (mean over the CSAs)" : "")
+    << "\n";
   o << "                 typical (" << num(plan.typicalCycles)
     << " cycles per test): " << num(plan.particleStepsTypical, 2) << " particle-steps, about "
     << duration(plan.coreSecondsTypical) << " on one core";
@@ -386,6 +413,9 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
                {"frequency_Hz", plan.frequency},
                {"test_density_kg_m3", plan.testDensity},
                {"peak_inertial_number", plan.peakInertialNumber},
+               {"frequency_per_csa_Hz", plan.csaFrequency},
+               {"test_density_per_csa_kg_m3", plan.csaDensity},
+               {"steps_per_cycle_per_csa", plan.csaStepsPerCycle},
                {"time_step_s", plan.timeStep},
                {"steps_per_cycle", plan.stepsPerCycle},
                {"typical_cycles", plan.typicalCycles},

@@ -29,12 +29,18 @@ struct CampaignPlan {
   double minRadius = 0;             // [m] half the finest sieve, scaled
   double d50 = 0;                   // [m] mass median diameter of the target PSD, scaled
 
-  double frequency = 0;                    // [Hz] of the cyclic test, after time scaling
-  double testDensity = 0;                  // [kg/m³] of the cyclic test, after time scaling
+  // The loading of each CSA, in the order of test.csa. Without test.scale_each_csa all CSAs share the
+  // largest CSA's, and the scalars below are that loading.
+  std::vector<double> csaFrequency;        // [Hz] after time scaling
+  std::vector<double> csaDensity;          // [kg/m³] after time scaling
+  std::vector<double> csaTimeStep;         // [s]
+  std::vector<double> csaStepsPerCycle;
   std::vector<double> peakInertialNumber;  // I = CSA·2πf·d50·sqrt(ρ/σ0), one per CSA
+  double frequency = 0;    // [Hz] at the largest CSA
+  double testDensity = 0;  // [kg/m³] at the largest CSA
 
-  double timeStep = 0;  // [s]
-  double stepsPerCycle = 0;
+  double timeStep = 0;       // [s] at the largest CSA
+  double stepsPerCycle = 0;  // mean over the CSAs (what a test costs per cycle on average)
   double typicalCycles = 0, maxCycles = 0;
   double particleStepsTypical = 0, particleStepsUpper = 0;
   double coreSecondsTypical = 0, coreSecondsUpper = 0;

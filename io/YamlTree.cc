@@ -90,6 +90,20 @@ class Converter {
     Node out;
     const YAML::Mark m = in.Mark();
     if (m.line >= 0) out.mark = Mark{m.line + 1, m.column + 1};
+    // An alias inside the node it names (`a: &x [*x]`) is a cycle: expanding it would recurse until the
+    // stack is gone. The ancestors on the current path find it; the depth bound stops what they miss.
+    for (const YAML::Node& up : ancestors_)
+      if (up.is(in))
+        badInput(at(path_, out.mark) + ": a YAML alias refers to a node that contains it; accepted: aliases of "
+                                       "complete nodes only");
+    if (ancestors_.size() >= kMaxDepth)
+      badInput(at(path_, out.mark) + ": YAML nested deeper than " + std::to_string(kMaxDepth) +
+               " levels (aliases included); accepted: a campaign-sized document");
+    ancestors_.push_back(in);
+    struct Pop {
+      std::vector<YAML::Node>& v;
+      ~Pop() { v.pop_back(); }
+    } pop{ancestors_};
     switch (in.Type()) {
       case YAML::NodeType::Scalar:
         out.kind = Node::Kind::Scalar;
@@ -115,8 +129,10 @@ class Converter {
   }
 
  private:
+  static constexpr std::size_t kMaxDepth = 200;
   const std::string& path_;
   std::size_t count_ = 0;
+  std::vector<YAML::Node> ancestors_;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <exception>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -13,6 +14,7 @@
 
 #include "Error.h"
 #include "Gnuplot.h"
+#include "GaussNewtonCalibration.h"
 #include "SimplexCalibration.h"
 #include "Store.h"
 
@@ -127,12 +129,14 @@ void writeReport(const CampaignSpec& spec, const CalibrationResult& r) {
   for (const auto& p : params) h << "," << p.name;
   h << ",objective";
   for (const auto& t : targets) h << ",nu_csa" << num(100 * t.csa);
+  for (const auto& t : targets) h << ",csr_csa" << num(100 * t.csa);
   h << "\n";
   for (const CalibrationEvaluation& e : r.history) {
     h << e.index << "," << e.firstIndex;
     for (double v : e.parameters) h << "," << num(v, 10);
     h << "," << num(e.objective, 10);
     for (const TargetResult& t : e.result.targets) h << "," << num(t.cycles, 10);
+    for (const TargetResult& t : e.result.targets) h << "," << num(t.csr, 10);
     h << "\n";
   }
   std::ostringstream md;
@@ -141,12 +145,13 @@ void writeReport(const CampaignSpec& spec, const CalibrationResult& r) {
      << (r.status == CalibrationStatus::Converged        ? "converged"
          : r.status == CalibrationStatus::BudgetExhausted ? "evaluation budget spent"
                                                            : "stalled")
-     << "; " << r.history.size() << " evaluations, " << r.iterations << " iterations, simplex size "
+     << "; " << r.history.size() << " evaluations, " << r.iterations << " iterations, "
+     << (spec.calibrate.method == CalibrationMethod::Simplex ? "Nelder-Mead, simplex size " : "Gauss-Newton, trust radius ")
      << num(r.simplexSize, 3) << "\n\n| parameter | calibrated | range |\n|---|---:|---|\n";
   for (std::size_t i = 0; i < params.size(); ++i)
     md << "| " << params[i].name << " | " << num(r.bestParameters[i]) << " | " << num(params[i].lo) << "–"
        << num(params[i].hi) << " |\n";
-  md << "\nobjective " << num(r.bestObjective) << "\n\n| CSA [%] | target N_U | calibrated N_U |\n|---:|---:|---:|\n";
+  md << "\nobjective " << num(r.bestObjective) << "\n\n| CSA [%] | target N_U | calibrated N_U | target CSR | CSR |\n|---:|---:|---:|---:|---:|\n";
   const CalibrationEvaluation& best = r.history.at(static_cast<std::size_t>(r.best));
   Plot plot;
   plot.title = "Calibration: N_U against CSA";
@@ -158,7 +163,8 @@ void writeReport(const CampaignSpec& spec, const CalibrationResult& r) {
   for (std::size_t j = 0; j < targets.size(); ++j) {
     md << "| " << num(100 * targets[j].csa) << " | " << num(targets[j].cycles) << " | "
        << num(best.result.targets[j].cycles) << (best.result.targets[j].outcome == TargetOutcome::Censored ? " (censored)" : "")
-       << " |\n";
+       << " | " << (targets[j].csr > 0 ? num(targets[j].csr, 3) : std::string("–")) << " | "
+       << num(best.result.targets[j].csr, 3) << " |\n";
     tgt.x.push_back(100 * targets[j].csa);
     tgt.y.push_back(targets[j].cycles);
     got.x.push_back(100 * targets[j].csa);
@@ -196,13 +202,32 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
   std::vector<CalibrationParameter> parameters;
   for (const PointParameter& p : c.parameters) parameters.push_back({p.name, p.lo, p.hi, p.start, p.logScale});
   std::vector<CalibrationTarget> targets;
-  for (const CalibrationTargetSpec& t : c.targets) targets.push_back({"CSA " + num(100 * t.csa) + " %", t.cycles, t.weight});
-  SimplexSettings settings;
-  settings.maxEvaluations = static_cast<int>(c.maxEvaluations);
-  settings.sizeTolerance = c.sizeTolerance;
-  settings.initialStep = c.initialStep;
-  settings.censored = c.censoredAsCap ? CensoredPolicy::AsCap : CensoredPolicy::Penalty;
-  const SimplexCalibration cal(parameters, targets, settings);
+  for (const CalibrationTargetSpec& t : c.targets)
+    targets.push_back({"CSA " + num(100 * t.csa) + " %", t.cycles, t.weight, t.csr, t.csrWeight});
+  const CensoredPolicy censored = c.censoredAsCap ? CensoredPolicy::AsCap : CensoredPolicy::Penalty;
+  // The optimiser as one call: both share the evaluator, the cache (resume by replay) and the observer.
+  std::function<CalibrationResult(const SimplexCalibration::Evaluator&, EvaluationCache&, const SimplexCalibration::Observer&)>
+      optimise;
+  if (c.method == CalibrationMethod::Simplex) {
+    SimplexSettings settings;
+    settings.maxEvaluations = static_cast<int>(c.maxEvaluations);
+    settings.sizeTolerance = c.sizeTolerance;
+    settings.initialStep = c.initialStep;
+    settings.censored = censored;
+    optimise = [cal = SimplexCalibration(parameters, targets, settings)](const auto& e, auto& k, const auto& o) {
+      return cal.run(e, k, o);
+    };
+  } else {
+    GaussNewtonSettings settings;
+    settings.maxEvaluations = static_cast<int>(c.maxEvaluations);
+    settings.initialRadius = c.trustRadius;
+    settings.maxRadius = std::max(0.5, c.trustRadius);
+    settings.minRadius = std::min(c.sizeTolerance, c.trustRadius);
+    settings.censored = censored;
+    optimise = [cal = GaussNewtonCalibration(parameters, targets, settings)](const auto& e, auto& k, const auto& o) {
+      return cal.run(e, k, o);
+    };
+  }
 
   if (rank != 0) {
     // A batch that throws here throws on rank 0 too (runFarm's collective steps agree): keep in step
@@ -275,12 +300,14 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
                                                        : num(t.cycles, 3) + (t.outcome == TargetOutcome::Censored ? "+" : ""));
     o << " (targets";
     for (const CalibrationTargetSpec& t : c.targets) o << " " << num(t.cycles, 3);
-    o << "), objective " << num(e.objective, 3);
+    o << "), CSR";
+    for (const TargetResult& t : e.result.targets) o << " " << num(t.csr, 3);
+    o << ", objective " << num(e.objective, 3);
     std::cerr << o.str() << std::endl;
   };
   CalibrationResult result;
   try {
-    result = cal.run(evaluate, cache, observe);
+    result = optimise(evaluate, cache, observe);
   } catch (const Interrupted&) {
     broadcastStop();
     std::cerr << "sgf-mc: interrupted, resume with the same command (store " << spec.storePath << ")" << std::endl;

@@ -117,8 +117,8 @@ void RealizationRun::startTest() {
   record.amplitude = spec_.test.csa.at(testIndex_);
   engine_.emplace(*consolidated_);
   // Time scaling (the plan's resolution of it): a test frequency, or a test density with its time step.
-  record.frequency = plan.frequency;
-  record.density = plan.testDensity;
+  record.frequency = plan.csaFrequency.at(testIndex_);
+  record.density = plan.csaDensity.at(testIndex_);
   if (record.density != engine_->settings().density) engine_->setDensity(record.density);
   CyclicTestOptions o = cyclicTestOptions(spec_, record.amplitude);
   o.frequency = record.frequency;

@@ -1,7 +1,9 @@
 // sgf-mc triaxial FILE.yaml: one sample of a campaign through generation, consolidation and every CSA,
-// for calibration and debugging; --json for machines, --plot DIR for q–ε loops and p decay (gnuplot).
+// for calibration and debugging; --json for machines, --plot DIR for the q–ε loops, the q–p stress path,
+// q_max and p per cycle and r_u (gnuplot).
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include "Campaign.h"
 #include "DegradationFit.h"
 #include "Error.h"
+#include "Gnuplot.h"
 #include "PackingText.h"
 #include "RealizationRun.h"
 #include "Verbs.h"
@@ -29,32 +32,51 @@ struct TriaxialOptions {
 // NaN for "not met" in JSON would be invalid: null instead.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+// One page per test, the four views an engineer reads first: the q–ε loops, the effective stress path
+// q–p (the "butterfly" as p falls towards zero), the decay of q_max and p per cycle, and the excess
+// pore-pressure ratio r_u = 1 − p/p0 (constant volume stands for undrained: the fall of p is the rise of
+// the pore pressure).
 void plot(const std::string& dir, const TestRecord& t, std::size_t index) {
   std::filesystem::create_directories(dir);
-  const std::string stem = dir + "/test-" + std::to_string(index + 1);
+  const std::string stem = "test-" + std::to_string(index + 1);
+  const std::string base = dir + "/" + stem;
+  const double p0 = t.result.p0 > 0 ? t.result.p0 : 1;
+  const double f = t.frequency > 0 ? t.frequency : 1;
   {
-    std::ofstream h(stem + "-history.csv");
-    h << "t_s,strain_zz,q_Pa,p_Pa,coordination\n";
-    for (const auto& s : t.result.history) h << s.time << ',' << s.strainZZ << ',' << s.q << ',' << s.p << ',' << s.coordination << '\n';
-    std::ofstream c(stem + "-cycles.csv");
-    c << "cycle,qmax_Pa,qmin_Pa,p_at_qmax_Pa,p_end_Pa,delta\n";
+    std::ofstream h(base + "-history.csv");
+    h << "t_s,strain_zz,q_Pa,p_Pa,coordination,cycles,r_u\n";
+    for (const auto& s : t.result.history)
+      h << s.time << ',' << s.strainZZ << ',' << s.q << ',' << s.p << ',' << s.coordination << ',' << s.time * f << ','
+        << 1 - s.p / p0 << '\n';
+    std::ofstream c(base + "-cycles.csv");
+    c << "cycle,qmax_Pa,qmin_Pa,p_at_qmax_Pa,p_end_Pa,delta,r_u_end\n";
     for (std::size_t k = 0; k < t.result.cycles.size(); ++k) {
       const auto& r = t.result.cycles[k];
-      c << k + 1 << ',' << r.qMax << ',' << r.qMin << ',' << r.pAtQMax << ',' << r.pEnd << ',' << t.result.delta[k] << '\n';
+      c << k + 1 << ',' << r.qMax << ',' << r.qMin << ',' << r.pAtQMax << ',' << r.pEnd << ',' << t.result.delta[k] << ','
+        << 1 - r.pEnd / p0 << '\n';
     }
   }
-  std::ofstream g(stem + ".gp");
-  g << "set datafile separator ','\nset terminal pngcairo size 1200,500 font ',10'\n"
-    << "set output '" << stem << ".png'\nset multiplot layout 1,2 title 'CSA " << 100 * t.amplitude
-    << " %: N_U = " << t.result.byDegradation.cycles << (t.result.byDegradation.met ? "" : " (censored)") << "'\n"
-    << "set xlabel 'axial strain {/Symbol e}_{zz} [%]'\nset ylabel 'q [kPa]'\nset grid\n"
+  const Criterion& a = t.result.control == CyclicControl::Stress ? t.result.byStrain : t.result.byDegradation;
+  char nu[64];
+  std::snprintf(nu, sizeof nu, a.met ? "N_U = %.3g" : "N_U > %.3g (censored)", a.cycles);
+  const double cycles = std::max<double>(1, static_cast<double>(t.result.cycles.size()));
+  std::ofstream g(base + ".gp");
+  g << "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10'\n"
+    << "set output '" << stem << ".png'\nset multiplot layout 2,2 title 'CSA " << 100 * t.amplitude << " %, CSR "
+    << std::to_string(t.result.csr).substr(0, 5) << ": " << nu << "'\nset grid\nset key top right\n"
+    << "set xlabel 'axial strain {/Symbol e}_{zz} [%]'\nset ylabel 'q [kPa]'\n"
     << "plot '" << stem << "-history.csv' every ::1 using ($2*100):($3/1000) with lines lw 1 title 'q–{/Symbol e} loops'\n"
-    << "set xlabel 'cycle'\nset ylabel 'stress [kPa]'\n"
+    << "set xlabel \"mean effective stress p' [kPa]\"\nset ylabel 'q [kPa]'\nset xrange [0:*]\n"
+    << "plot '" << stem << "-history.csv' every ::1 using ($4/1000):($3/1000) with lines lw 1 title 'effective stress path'\n"
+    << "set xrange [1:" << cycles << "]\nset xlabel 'cycle'\nset ylabel 'stress [kPa]'\nset yrange [0:*]\n"
     << "plot '" << stem << "-cycles.csv' every ::1 using 1:($2/1000) with linespoints title 'q_{max}', "
-    << "'' every ::1 using 1:($5/1000) with linespoints title 'p at cycle end'\nunset multiplot\n";
+    << "'' every ::1 using 1:($5/1000) with linespoints title 'p at cycle end'\n"
+    << "set xrange [0:" << cycles << "]\nset ylabel 'r_u = 1 - p/p_0'\nset yrange [*:1.05]\nset key bottom right\n"
+    << "plot '" << stem << "-history.csv' every ::1 using 6:7 with lines lw 1 title 'r_u', 0.95 with lines dt 2 title 'r_u = 0.95'\n"
+    << "unset multiplot\n";
   g.close();
-  const std::string cmd = "gnuplot '" + stem + ".gp' 2>/dev/null";
-  if (std::system(cmd.c_str()) != 0) std::cerr << "sgf-mc: gnuplot failed for " << stem << ".gp (is gnuplot-nox installed?)\n";
+  const std::string failed = runGnuplotScript(dir, stem + ".gp");
+  if (!failed.empty()) std::cerr << "sgf-mc: " << failed << "\n";
 }
 
 int runTriaxial(const TriaxialOptions& o) {

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "Error.h"
+#include "GaussNewtonCalibration.h"
 #include "SimplexCalibration.h"
 
 namespace sgf {
@@ -299,6 +300,87 @@ TEST(EvaluationCache, KeysAreBitwise) {
   c.insert({0.1 + 0.2}, PointResult{{{TargetOutcome::Liquefied, 9, 0}}});  // an existing entry is kept
   EXPECT_EQ(c.find({0.1 + 0.2})->targets[0].cycles, 7);
   EXPECT_EQ(c.size(), 1u);
+}
+
+// The Gauss–Newton method on the same synthetic model: it recovers the parameters in far fewer
+// evaluations than Nelder–Mead needs, with the CSR residuals in the objective too.
+TEST(GaussNewtonCalibration, RecoversKnownParametersInFewEvaluations) {
+  const double kTrue = 2.7e7, muTrue = 17;
+  GaussNewtonSettings g;
+  g.maxEvaluations = 40;
+  g.minRadius = 1e-4;
+  const GaussNewtonCalibration gn(parameters(), targetsFor(kTrue, muTrue), g);
+  Model model;
+  EvaluationCache cache;
+  const CalibrationResult r = gn.run(evaluator(model), cache);
+  EXPECT_NEAR(r.bestParameters[0], kTrue, 1e-3 * kTrue);
+  EXPECT_NEAR(r.bestParameters[1], muTrue, 1e-3 * muTrue);
+  EXPECT_LT(r.bestObjective, 1e-8);
+  expectInside(r);
+  // The first model is one batch of n + 1 points.
+  ASSERT_FALSE(model.batchSizes.empty());
+  EXPECT_EQ(model.batchSizes[0], 3u);
+  // Nelder–Mead to the same objective needs several times the evaluations.
+  SimplexSettings s;
+  s.maxEvaluations = 400;
+  s.sizeTolerance = 1e-8;
+  Model nmModel;
+  EvaluationCache nmCache;
+  const CalibrationResult nm = SimplexCalibration(parameters(), targetsFor(kTrue, muTrue), s).run(evaluator(nmModel), nmCache);
+  int nmToSame = -1;
+  for (const CalibrationEvaluation& e : nm.history)
+    if (e.objective <= std::max(r.bestObjective, 1e-8)) { nmToSame = e.index + 1; break; }
+  const int gnToBest = r.best + 1;
+  std::printf("to F <= %.2g: Gauss-Newton %d evaluations, Nelder-Mead %d\n", r.bestObjective, gnToBest, nmToSame);
+  EXPECT_TRUE(nmToSame < 0 || gnToBest * 3 <= nmToSame);
+  EXPECT_LE(gnToBest, 20);
+}
+
+TEST(GaussNewtonCalibration, ResidualsSquareToTheObjective) {
+  std::vector<CalibrationTarget> t = targetsFor(2.7e7, 17);
+  t[0].csr = 0.85;
+  t[0].csrWeight = 4;
+  t[2].weight = 0;
+  t[2].csr = 0.48;
+  t[2].csrWeight = 2;
+  const GaussNewtonCalibration gn(parameters(), t);
+  Model model;
+  model.cap = 30;
+  PointResult p = model({{2e7, 25}}).front();
+  p.targets[0].csr = 0.7;
+  p.targets[1].csr = 0.6;
+  p.targets[2].csr = 0.5;
+  const std::vector<double> r = gn.residuals(p);
+  ASSERT_EQ(r.size(), 4u);  // log + CSR, log, CSR
+  double sum = 0;
+  for (double x : r) sum += x * x;
+  EXPECT_NEAR(sum, gn.objective(p), 1e-12 * sum);
+  EXPECT_NEAR(r[1], 2 * (0.7 - 0.85) / 0.85, 1e-15);
+}
+
+TEST(GaussNewtonCalibration, ResumeByReplayIsBitIdentical) {
+  const auto targets = targetsFor(3.3e7, 22);
+  GaussNewtonSettings g;
+  g.maxEvaluations = 25;
+  Model full;
+  EvaluationCache fullCache;
+  const CalibrationResult whole = GaussNewtonCalibration(parameters(), targets, g).run(evaluator(full), fullCache);
+  // Interrupted after 7 evaluations, then resumed with the cache of what was done.
+  GaussNewtonSettings first = g;
+  first.maxEvaluations = 7;
+  Model part;
+  EvaluationCache cache;
+  GaussNewtonCalibration(parameters(), targets, first).run(evaluator(part), cache);
+  Model rest;
+  const CalibrationResult resumed = GaussNewtonCalibration(parameters(), targets, g).run(evaluator(rest), cache);
+  ASSERT_EQ(resumed.history.size(), whole.history.size());
+  for (std::size_t i = 0; i < whole.history.size(); ++i) {
+    EXPECT_EQ(std::memcmp(resumed.history[i].parameters.data(), whole.history[i].parameters.data(),
+                          whole.history[i].parameters.size() * sizeof(double)),
+              0);
+    EXPECT_EQ(resumed.history[i].objective, whole.history[i].objective);
+  }
+  EXPECT_EQ(part.asked.size() + rest.asked.size(), full.asked.size());
 }
 
 }  // namespace

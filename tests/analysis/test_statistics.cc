@@ -95,6 +95,28 @@ TEST(MeanConfidenceInterval, StudentT) {
   EXPECT_THROW(meanConfidenceInterval({1, 2}, 1.5), Error);
 }
 
+TEST(PositiveMeanInterval, CoxLogNormalByHand) {
+  // quick's report once printed the t interval −51.1–84.3 for N_U at n = 2. With y = ln x of {3, 12}:
+  // ȳ = ln 6, s² = (ln 4)²/2, and Cox's interval exp(ȳ + s²/2 ± t_{0.975,1}·sqrt(s²/2 + s⁴/2)),
+  // t_{0.975, 1} = 12.70620474, stays above zero whatever n.
+  const std::vector<double> x = {3, 12};
+  const double m = std::log(6.0), s2 = std::pow(std::log(4.0), 2) / 2;
+  const double se = std::sqrt(s2 / 2 + s2 * s2 / 2);
+  const Interval ci = positiveMeanInterval(x);
+  EXPECT_DOUBLE_EQ(ci.estimate, 7.5);
+  EXPECT_NEAR(ci.lo, std::exp(m + s2 / 2 - 12.70620474 * se), 1e-9 * ci.hi);
+  EXPECT_NEAR(ci.hi, std::exp(m + s2 / 2 + 12.70620474 * se), 1e-6 * ci.hi);
+  EXPECT_GT(ci.lo, 0);
+  EXPECT_LT(meanConfidenceInterval(x).lo, 0);  // the t interval it replaces for positive values
+  // A tight log-normal sample: Cox and t agree to first order.
+  const std::vector<double> tight = {10, 10.2, 9.9, 10.1, 9.8, 10.0, 10.3, 9.7};
+  const Interval a = positiveMeanInterval(tight), b = meanConfidenceInterval(tight);
+  EXPECT_NEAR(a.lo, b.lo, 0.01);
+  EXPECT_NEAR(a.hi, b.hi, 0.01);
+  EXPECT_TRUE(std::isnan(positiveMeanInterval({1}).lo));
+  EXPECT_TRUE(std::isnan(positiveMeanInterval({1, -1}).lo));
+}
+
 // ---------------------------------------------------------------- bootstrap
 
 TEST(Bootstrap, MeanOfBernoulliSampleFollowsTheBinomial) {

@@ -66,6 +66,13 @@ std::vector<BadCase> cases() {
                lines({"schema: 1", "test: {max_cycles: 10}", "test: {max_cycles: 20}"}),
                {"campaign.yaml:3:1: test: duplicate key (first at line 2, column 1)"}});
 
+  // ---- aliases that contain themselves: each once segfaulted every verb (stack exhausted) ---------------
+  c.push_back({"AliasInsideItsMap", lines({"schema: 1", "sample: &s {cov: *s}"}),
+               {"a YAML alias refers to a node that contains it"}});
+  c.push_back({"AliasInsideItsList", lines({"schema: 1", "a: &x [*x]"}), {"a YAML alias refers to a node that contains it"}});
+  c.push_back({"AliasInsideNestedMap", lines({"schema: 1", "a: &x {b: {c: *x}}"}),
+               {"a YAML alias refers to a node that contains it"}});
+
   // ---- wrong types -------------------------------------------------------------------------------------
   c.push_back(
       {"TextForANumber",
