@@ -330,6 +330,56 @@ TEST(CampaignPlan, TimeScalingHitsTheTargetAtTheLargestCsa) {
   EXPECT_LT(pd.testDensity, 1e13);
 }
 
+TEST(CampaignPlan, EachCsaScaledOnItsOwn) {
+  // test.scale_each_csa: every CSA reaches the target, so f ∝ 1/CSA and the steps per cycle ∝ CSA.
+  TempDir dir;
+  const CampaignSpec e = load(dir, "schema: 1\ntest: {csa_percent: [0.4, 0.1, 0.05], time_scaling: frequency,\n"
+                                   "  target_inertial_number: 1.0e-3, scale_each_csa: true}\n");
+  const CampaignPlan p = planCampaign(e);
+  ASSERT_EQ(p.csaFrequency.size(), 3u);
+  for (double i : p.peakInertialNumber) EXPECT_NEAR(i, 1e-3, 1e-15);
+  EXPECT_NEAR(p.csaFrequency[1] / p.csaFrequency[0], 4, 1e-12);
+  EXPECT_NEAR(p.csaStepsPerCycle[0] / p.csaStepsPerCycle[2], 8, 1e-9);
+  EXPECT_NEAR(p.stepsPerCycle, (p.csaStepsPerCycle[0] + p.csaStepsPerCycle[1] + p.csaStepsPerCycle[2]) / 3, 1e-9);
+  EXPECT_DOUBLE_EQ(p.frequency, p.csaFrequency[0]);  // the largest CSA's
+  // Without it, every CSA shares the largest one's loading.
+  const CampaignSpec one = load(dir, "schema: 1\ntest: {csa_percent: [0.4, 0.1], time_scaling: frequency}\n");
+  const CampaignPlan q = planCampaign(one);
+  EXPECT_DOUBLE_EQ(q.csaFrequency[0], q.csaFrequency[1]);
+  EXPECT_NEAR(q.peakInertialNumber[1], 0.25e-3, 1e-15);
+}
+
+TEST(Campaign, ContactLawFileWithOverrides) {
+  TempDir dir;
+  const CampaignSpec t = load(dir, "schema: 1\ncontact: {file: paper_table1}\n");
+  EXPECT_EQ(t.contact.lawName, "paper_table1");
+  EXPECT_DOUBLE_EQ(t.contact.k, 2e7);
+  EXPECT_DOUBLE_EQ(t.contact.frictionDeg, 15);
+  EXPECT_TRUE(t.contact.overridden.empty());
+  // A law file beside the campaign, and campaign keys over its values.
+  dir.write("law.yaml", "name: mine\ncontact: {k_per_m: 7.0e7, friction_deg: 12, alpha_r: 1.5, eta_r: 0.2}\n");
+  const CampaignSpec m = load(dir, "schema: 1\ncontact: {file: law.yaml, friction_deg: 14}\n");
+  EXPECT_EQ(m.contact.lawName, "mine");
+  EXPECT_DOUBLE_EQ(m.contact.k, 7e7);
+  EXPECT_DOUBLE_EQ(m.contact.frictionDeg, 14);
+  EXPECT_DOUBLE_EQ(m.contact.alphaR, 1.5);
+  EXPECT_DOUBLE_EQ(m.contact.etaR, 0.2);
+  EXPECT_DOUBLE_EQ(m.contact.shearRatio, 0.2);  // neither sets it: the default
+  ASSERT_EQ(m.contact.overridden.size(), 1u);
+  EXPECT_EQ(m.contact.overridden[0], "friction_deg");
+  // A bad value in the law file names the law file and its key.
+  dir.write("bad.yaml", "contact: {friction_deg: 95}\n");
+  try {
+    load(dir, "schema: 1\ncontact: {file: bad.yaml}\n");
+    FAIL() << "accepted a friction of 95 degrees";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("contact.friction_deg"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load(dir, "schema: 1\ncontact: {file: no_such_law}\n"), Error);
+}
+
 TEST(CampaignPlan, CellPolicies) {
   TempDir dir;
   const CampaignSpec fixed = load(dir, "schema: 1\nsample: {cell_policy: fixed_cell, cell_size_mm: 4}\n");

@@ -82,12 +82,12 @@ TEST(Points, MorrisCampaignRunsAndItsEffectsFollowTheModel) {
   EXPECT_EQ(a.ranking[1], (std::vector<int>{0, 1, 2})) << "k (1.05) above μ (0.75) above υ (0)";
 }
 
-std::string calibrationText(int budget) {
+std::string calibrationText(int budget, const std::string& method = "simplex") {
   // Targets of the fake model at k = 3e7, μ = 18°: N_U = 5·1.5^1.5·(CSA/0.2 %)^(−1.8).
   const double c = 5 * std::pow(1.5, 1.5);
   std::ostringstream t;
   t << "schema: 1\ncampaign: {name: c, type: calibrate, seed: 2}\nsample: {cov: [0], particles: 100}\n"
-    << "test: {max_cycles: 400}\ncalibrate:\n  seeds: 1\n  max_evaluations: " << budget
+    << "test: {max_cycles: 400}\ncalibrate:\n  method: " << method << "\n  seeds: 1\n  max_evaluations: " << budget
     << "\n  size_tolerance: 1.0e-4\n  parameters:\n"
     << "    - {name: k_per_m, lo: 5.0e6, hi: 1.0e8, start: 1.5e7, log: true}\n"
     << "    - {name: friction_deg, lo: 5, hi: 35, start: 25}\n  targets:\n";
@@ -138,6 +138,32 @@ TEST(Points, CalibrationFindsTheModelsParametersAndResumesByReplay) {
   const test::RunResult resumed = test::runFake(again.path(), 2, "c.yaml --fake-steps 20");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("calibration resumed"), std::string::npos) << resumed.err;
+  EXPECT_EQ(test::readText(again.file("c-calibration/history.csv")), history);
+}
+
+// The Gauss–Newton method through the farm and the store: the same answer from a third of the budget,
+// and resume by replay, bit for bit.
+TEST(Points, GaussNewtonCalibrationNeedsFewEvaluationsAndResumesByReplay) {
+  test::TempDir dir;
+  dir.write("c.yaml", calibrationText(14, "gauss_newton"));
+  const test::RunResult full = test::runFake(dir.path(), 2, "c.yaml --fake-steps 20");
+  ASSERT_EQ(full.code, 0) << full.err;
+  const std::string history = test::readText(dir.file("c-calibration/history.csv"));
+  std::stringstream best(bestLine(dir.file("c-calibration/history.csv")));
+  std::string cell;
+  std::vector<double> v;
+  while (std::getline(best, cell, ',')) v.push_back(std::stod(cell));
+  ASSERT_GE(v.size(), 5u);
+  EXPECT_NEAR(v[2] / 3e7, 1, 0.05) << history;
+  EXPECT_NEAR(v[3] / 18, 1, 0.05) << history;
+  EXPECT_NE(test::readText(dir.file("c-calibration/report.md")).find("Gauss-Newton"), std::string::npos);
+
+  test::TempDir again;
+  again.write("c.yaml", calibrationText(14, "gauss_newton"));
+  const test::RunResult killed = test::runFake(again.path(), 2, "c.yaml --fake-steps 20", "SGF_TEST_KILL_AFTER_TASKS=4");
+  EXPECT_NE(killed.code, 0);
+  const test::RunResult resumed = test::runFake(again.path(), 2, "c.yaml --fake-steps 20");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(test::readText(again.file("c-calibration/history.csv")), history);
 }
 
