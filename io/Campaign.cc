@@ -1,6 +1,7 @@
 #include "Campaign.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -313,7 +314,7 @@ void readSample(const MapReader& root, CampaignSpec& spec) {
   } else {
     s.realizations = m.integer("realizations", 10, 1, 1'000'000);
   }
-  s.particles = m.integer("particles", 3000, 10, 5'000'000);  // the generator's own cap
+  s.particles = m.integer("particles", 3000, kMinParticles, 5'000'000);  // the generator's own cap
   s.cellPolicy =
       static_cast<CellPolicy>(m.choice("cell_policy", 0, {"particles", "fixed_cell", "fixed_cell_and_count"}));
   s.cellSize = 1e-3 * m.number("cell_size_mm", 4, Range::positive(1000, "mm"));
@@ -575,7 +576,7 @@ void readConvergence(const MapReader& root, CampaignSpec& spec) {
                "test.time_scaling: frequency or density, or another setting");
     const Range range = l.name == "time_step_factor"         ? Range{0, 1, true, false, ""}
                         : l.name == "target_inertial_number" ? Range{0, 1, true, false, ""}
-                        : l.name == "particles"              ? Range::closed(10, 5'000'000)
+                        : l.name == "particles"              ? Range::closed(kMinParticles, 5'000'000)
                                                              : Range{0, 2, true, false, ""};
     const std::string valuesAccepted = "a list of 2-20 distinct values, each " + range.text();
     const Node* values = q.list("values", 20, valuesAccepted);
@@ -583,7 +584,7 @@ void readConvergence(const MapReader& root, CampaignSpec& spec) {
     for (std::size_t j = 0; j < values->items.size(); ++j) {
       const std::string vpath = item(q.keyPath("values"), j);
       const double v = l.name == "particles"
-                           ? static_cast<double>(readInteger(m.document(), values->items[j], vpath, 10, 5'000'000))
+                           ? static_cast<double>(readInteger(m.document(), values->items[j], vpath, kMinParticles, 5'000'000))
                            : readNumber(m.document(), values->items[j], vpath, range);
       if (std::find(l.values.begin(), l.values.end(), v) != l.values.end())
         yaml::fail(m.document(), values->items[j].mark, vpath, "repeats an earlier value", valuesAccepted);
@@ -832,6 +833,16 @@ CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa) {
   out.inertialLimit = spec.numerics.inertialLimit;
   out.refuseAboveInertialLimit = spec.numerics.inertialAction == InertialAction::Fail;
   return out;
+}
+
+std::string representativenessWarning(double particles) {
+  if (!(particles < static_cast<double>(kRepresentativeParticles))) return "";
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "a sample of %.0f particles is below the %lld at which N_U settles towards the RVE: its numbers "
+                "are for trying settings, not results",
+                particles, static_cast<long long>(kRepresentativeParticles));
+  return buf;
 }
 
 std::vector<std::string> campaignKeyPaths() { return yaml::keyPaths(kSchema); }

@@ -20,6 +20,14 @@
 
 namespace sgf {
 
+// Below kMinParticles a periodic sample has too few grains to carry load through a contact network; below
+// kRepresentativeParticles it is accepted with a warning (in check's plan, the triaxial JSON and every test
+// record of the store): N_U was measured to settle (within the sample scatter) from about 1000 particles on
+// towards the paper's 3000-particle RVE.
+inline constexpr std::int64_t kMinParticles = 50;
+inline constexpr std::int64_t kRepresentativeParticles = 1000;
+std::string representativenessWarning(double particles);  // "" at or above kRepresentativeParticles
+
 inline constexpr int kCampaignSchemaVersion = 1;
 
 // CellPolicy and SizeBasis are core's (SampleGenerator.h), StiffnessLaw and StiffnessCombination

@@ -208,6 +208,8 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   if (s.cellPolicy != CellPolicy::Particles) o << ", cell " << num(s.cellSize * 1e3) << " mm";
   if (s.cellPolicy == CellPolicy::FixedCellAndCount) o << ", sizes scaled by about " << num(plan.sizeScale);
   o << ", " << yamlName(s.drawing) << "-based drawing)\n";
+  if (const std::string w = representativenessWarning(plan.particles); !w.empty())
+    o << "                 warning: " << w << "\n";
   o << "  consolidation: to sigma0 " << num(c.sigma0 / 1e3) << " kPa and e0 " << num(c.e0) << ", friction from "
     << num(c.initialFrictionDeg) << " deg down, "
     << (c.frictionStepDeg > 0 ? "in " + num(c.frictionStepDeg) + " deg steps"

@@ -133,6 +133,8 @@ void RealizationRun::startTest() {
 void RealizationRun::finishTest(const std::string& failure) {
   TestRecord& record = result_.tests.back();
   if (test_) record.result = test_->result();  // none when the test was refused at its start
+  if (const std::string w = representativenessWarning(static_cast<double>(result_.particles)); !w.empty())
+    record.result.warnings.push_back(w);
   record.failure = failure;
   result_.steps += record.result.steps;
   result_.wallSeconds += record.result.wallSeconds;

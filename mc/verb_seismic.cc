@@ -39,6 +39,7 @@ struct SeismicOptions {
   std::string file, out;
   std::int64_t realizations = -1;  // −1: the file's
   std::size_t sliceSamples = 200;
+  bool checkOnly = false;
 };
 
 constexpr int kTagReady = 91, kTagResult = 92, kTagAssign = 93, kTagStop = 94;
@@ -226,6 +227,10 @@ int runSeismic(const SeismicOptions& o) {
     return e.exitCode();
   }
   const SeismicCase& c = *study;
+  if (o.checkOnly) {  // validated: the plan, and nothing run or written
+    if (mpi.rank() == 0) std::cout << c.describe() << std::flush;
+    return 0;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   if (mpi.rank() == 0) std::cout << c.describe() << "on " << mpi.size() << (mpi.size() == 1 ? " rank" : " ranks") << "\n" << std::flush;
 
@@ -278,6 +283,7 @@ Action addSeismicVerb(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "seismic", "Monte Carlo seismic analysis of a monopile turbine on degrading p-y springs (METHOD.md §9)");
   sub->add_option("file", o->file, "seismic file (YAML, schema 1; jobs/examples/seismic.yaml shows every key)")->required();
+  sub->add_flag("--check", o->checkOnly, "validate the file and print the study; runs nothing, writes nothing");
   sub->add_option("--out", o->out, "output folder overriding seismic.output (relative to the working directory)");
   sub->add_option("--realizations", o->realizations,
                   "use the first N usable ensemble rows (0: all), overriding degradation.realizations")

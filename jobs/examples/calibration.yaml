@@ -23,7 +23,7 @@ sample:
   cov: [0]
   particles: 3000
 
-contact: {k_per_m: 5.8e7, alpha_r: 3, friction_deg: 13, eta_r: 0.1, shear_ratio: 0.2}
+contact: {k_per_m: 5.6e7, alpha_r: 3, friction_deg: 10.5, eta_r: 0.18, shear_ratio: 0.2}
 
 consolidation:
   sigma0_kPa: 100
@@ -46,12 +46,12 @@ calibrate:
   trust_radius: 0.1
   size_tolerance: 0.02
   seeds: 2
-  max_evaluations: 14
+  max_evaluations: 12
   parameters:
-    - {name: k_per_m, lo: 2.0e7, hi: 1.6e8, start: 5.8e7, log: true}
-    - {name: friction_deg, lo: 5, hi: 30, start: 13}
+    - {name: k_per_m, lo: 2.0e7, hi: 1.6e8, start: 5.6e7, log: true}
+    - {name: friction_deg, lo: 5, hi: 30, start: 10.5}
     - {name: alpha_r, lo: 0.5, hi: 6, start: 3}
-    - {name: eta_r, lo: 0.02, hi: 0.4, start: 0.1, log: true}
+    - {name: eta_r, lo: 0.02, hi: 0.4, start: 0.18, log: true}
   targets:
     - {csa_percent: 0.2, cycles: 4.87, csr: 0.852, csr_weight: 4, max_cycles: 20}
     - {csa_percent: 0.1, cycles: 14, csr: 0.721, csr_weight: 4, max_cycles: 45}

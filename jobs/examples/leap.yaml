@@ -1,31 +1,27 @@
-# The deterministic Ottawa F65 calibration curve (METHOD.md §8, issue 5): the paper's Table 1
-# parameters, about 3000 particles, σ0 = 100 kPa, e0 = 0.608, at the three LEAP amplitudes
-# (laboratory: N_U = 4.87, 14 and 97 cycles at CSA 0.2, 0.1 and 0.05 %).
-#   sgf-mc triaxial jobs/examples/leap.yaml          (one sample, consolidated once, three tests)
-# Cost on one core of this machine class: about 17,000 steps per cycle at f = 0.0083 Hz and
-# ρ = 1e13 kg/m³; 3000 particles at ~6e6 particle-steps/s is ~8 s per cycle, so the three tests take
-# 30–60 minutes depending on how many cycles each needs (up to the 300-cycle cap).
-# jobs/examples/leap-small.yaml is the time-scaled variant that runs in minutes.
+# The LEAP calibration curve (core/README.md, "Calibration"): Ottawa F65 at σ0 = 100 kPa, e0 = 0.608, with
+# the calibrated law ottawa_f65_leap, ~3000 particles, five samples whose seeds the calibration did not
+# use, at the three LEAP amplitudes (laboratory: N_U = 4.87, 14 and 97 cycles at 0.2, 0.1 and 0.05 %).
+# Each CSA is time-scaled on its own to an inertial number of 1e-3 (the calibration's own setting).
+#   mpirun -n 2 sgf-mc jobs/examples/leap.yaml && sgf-mc analyze leap.h5
+# Cost, measured: about 2.5 core-minutes per sample (15 tests in about 13 core-minutes); the results are
+# in jobs/examples/calibration-report/. With `contact: {file: paper_table1}` instead (the paper's Table 1)
+# and the paper's 0.0083 Hz, one sample took 2 h 9 min (jobs/examples/leap-report/).
 schema: 1
 
 campaign:
   name: leap
-  seed: 1
+  seed: 1602
 
 material:
   file: ottawa_f65
 
 sample:
   cov: [0]
-  realizations: 1
+  realizations: 5
   particles: 3000
 
-contact:                        # the paper's Table 1 (../shared/reference/leap_targets.yaml)
-  k_per_m: 2.0e7
-  alpha_r: 3
-  friction_deg: 15
-  eta_r: 0.1
-  shear_ratio: 0.2
+contact:
+  file: ottawa_f65_leap
 
 consolidation:
   sigma0_kPa: 100
@@ -33,8 +29,13 @@ consolidation:
 
 test:
   csa_percent: [0.2, 0.1, 0.05]
-  frequency_Hz: 0.0083
   max_cycles: 300
+  time_scaling: frequency
+  target_inertial_number: 1.0e-3
+  scale_each_csa: true
 
 numerics:
   density_kg_m3: 1.0e13
+
+checkpoint:
+  interval_s: 300

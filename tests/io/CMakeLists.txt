@@ -15,3 +15,11 @@ add_dependencies(test_io_run_mpi sgf-mc)
 
 sgf_unit_test(test_io_vtk_export SOURCES test_vtk_export.cc LIBS sgf_io LABELS unit)
 sgf_unit_test(test_io_packing_text SOURCES test_packing_text.cc LIBS sgf_io LABELS unit)
+
+# 2,000 mutants of every example campaign and the seismic file through `check`: exit 0/1/2 only, one
+# "sgf-mc: " first line, nothing written.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME test_io_fuzz_campaigns
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_campaigns.py $<TARGET_FILE:sgf-mc>
+                 ${PROJECT_SOURCE_DIR}/jobs/examples 2000)
+set_tests_properties(test_io_fuzz_campaigns PROPERTIES LABELS fuzz TIMEOUT 900)

@@ -77,7 +77,7 @@ std::vector<BadCase> cases() {
   c.push_back(
       {"TextForANumber",
        lines({"schema: 1", "sample:", "  particles: many"}),
-       {"campaign.yaml:3:14: sample.particles: is 'many', not an integer", "accepted: an integer in [10, 5000000]"}});
+       {"campaign.yaml:3:14: sample.particles: is 'many', not an integer", "accepted: an integer in [50, 5000000]"}});
   c.push_back({"QuotedNumber",
                lines({"schema: 1", "numerics:", "  damping: \"0.2\""}),
                {"campaign.yaml:3:12: numerics.damping: is the quoted text '0.2', not a number",
@@ -88,7 +88,7 @@ std::vector<BadCase> cases() {
        {"campaign.yaml:2:22: test.frequency_Hz: is a list, not a number", "accepted: a number in (0, 1000000] Hz"}});
   c.push_back({"SectionNotAMap",
                lines({"schema: 1", "contact: 5"}),
-               {"campaign.yaml:2:10: contact: is '5', not a map", "accepted: a map of the keys law, k_per_m"}});
+               {"campaign.yaml:2:10: contact: is '5', not a map", "accepted: a map of the keys file, law, k_per_m"}});
   c.push_back({"YamlOneOneBoolean",
                lines({"schema: 1", "contact: {rolling: yes}"}),
                {"campaign.yaml:2:20: contact.rolling: is 'yes', not true or false", "accepted: true or false"}});
