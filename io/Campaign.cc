@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 
+#include "CampaignPlan.h"
 #include "Cpus.h"
 #include "Error.h"
 #include "YamlSchema.h"
@@ -18,6 +19,7 @@
 
 namespace sgf {
 
+
 namespace fs = std::filesystem;
 using yaml::Document;
 using yaml::MapReader;
@@ -25,6 +27,12 @@ using yaml::Node;
 using yaml::Range;
 
 namespace {
+
+// Accepted ranges shared by the keys and the parameters a point may set. The bounds are where the method
+// stops being a test of sand (tests/core/stability.md): below k = 1e5 1/m the grains overlap by tens of
+// percent, and time steps above c = 0.85 are unstable for every rolling stiffness.
+const Range kStiffnessRange = Range::closed(1e5, 1e12, "1/m");
+const Range kTimeStepFactorRange = Range{0, 0.85, true, false, ""};
 
 // Every key of schema 1, section by section: the readers below refuse anything else, and a key typed
 // in the wrong section is suggested where it belongs. README.md documents each one.
@@ -314,13 +322,13 @@ void readSample(const MapReader& root, CampaignSpec& spec) {
   } else {
     s.realizations = m.integer("realizations", 10, 1, 1'000'000);
   }
-  s.particles = m.integer("particles", 3000, kMinParticles, 5'000'000);  // the generator's own cap
+  s.particles = m.integer("particles", 3000, kMinParticles, kMaxParticles);
   s.cellPolicy =
       static_cast<CellPolicy>(m.choice("cell_policy", 0, {"particles", "fixed_cell", "fixed_cell_and_count"}));
   s.cellSize = 1e-3 * m.number("cell_size_mm", 4, Range::positive(1000, "mm"));
   s.drawing = m.choice("drawing", 0, {"mass", "number"}) == 0 ? SizeBasis::Mass : SizeBasis::Number;
   s.dFines = 1e-3 * m.number("d_fines_mm", 0.075, Range::positive(1000, "mm"));
-  s.cloudSolidFraction = m.number("cloud_solid_fraction", 0.3, Range{0, 0.6, true, false, ""});
+  s.cloudSolidFraction = m.number("cloud_solid_fraction", 0.3, Range::closed(0.01, 0.6));
   s.targetStandardError = m.number("target_standard_error", 0, Range{0, 1, false, true, ""});
   s.minRealizations = m.integer("min_realizations", 5, 2, 1'000'000);
 
@@ -338,8 +346,8 @@ void readContactBody(const MapReader& m, ContactSpec& c) {
   c.law = m.choice("law", c.law == StiffnessLaw::PressureScaled ? 0 : 1, {"pressure_scaled", "young"}) == 0
               ? StiffnessLaw::PressureScaled
               : StiffnessLaw::Young;
-  c.k = m.number("k_per_m", c.k, Range::positive(1e15, "1/m"));
-  c.youngModulus = 1e6 * m.number("young_modulus_MPa", c.youngModulus / 1e6, Range::positive(1e7, "MPa"));
+  c.k = m.number("k_per_m", c.k, kStiffnessRange);
+  c.youngModulus = 1e6 * m.number("young_modulus_MPa", c.youngModulus / 1e6, Range::closed(1, 1e7, "MPa"));
   c.combination = m.choice("combination", c.combination == StiffnessCombination::Series ? 0 : 1,
                            {"series", "harmonic_mean"}) == 0
                       ? StiffnessCombination::Series
@@ -405,7 +413,7 @@ void readContact(const MapReader& root, const std::string& campaignPath, Contact
 
 void readConsolidation(const MapReader& root, ConsolidationSpec& c) {
   const MapReader m = root.section("consolidation", keysOf("consolidation"));
-  c.sigma0 = 1e3 * m.number("sigma0_kPa", 100, Range::positive(1e5, "kPa"));
+  c.sigma0 = 1e3 * m.number("sigma0_kPa", 100, Range::closed(1, 1e5, "kPa"));
   c.e0 = m.number("e0", 0.608, Range::positive(3));
   c.initialFrictionDeg = m.number("initial_friction_deg", 30, Range::closed(0, 89, "degrees"));
   c.frictionFactor = m.number("friction_factor", 0.7, Range{0, 1, true, true, ""});
@@ -458,9 +466,9 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
 
 void readNumerics(const MapReader& root, NumericsSpec& n) {
   const MapReader m = root.section("numerics", keysOf("numerics"));
-  n.density = m.number("density_kg_m3", 1e13, Range::positive(1e20, "kg/m^3"));
+  n.density = m.number("density_kg_m3", 1e13, Range::closed(100, 1e20, "kg/m^3"));
   n.damping = m.number("damping", 0.2, Range{0, 1, false, true, ""});
-  n.timeStepFactor = m.number("time_step_factor", 0.5, Range::positive(1));
+  n.timeStepFactor = m.number("time_step_factor", 0.5, kTimeStepFactorRange);
   n.fixedTimeStep = m.number("fixed_time_step_s", 0, Range::closed(0, 1e6, "s"));
   n.skinFactor = m.number("skin_factor", 0.3, Range::positive(2));
   n.inertialLimit = m.number("inertial_limit", 1e-3, Range::positive(1));
@@ -485,7 +493,7 @@ void readCheckpoint(const MapReader& root, CheckpointSpec& c) {
 
 // Ranges of the parameters a point may set: the keys' own accepted ranges (readContact, readNumerics).
 Range pointRange(const std::string& name) {
-  if (name == "k_per_m") return Range::positive(1e15, "1/m");
+  if (name == "k_per_m") return kStiffnessRange;
   if (name == "friction_deg") return Range::closed(0, 89, "degrees");
   if (name == "eta_r") return Range::closed(0, 10);
   if (name == "alpha_r") return Range::closed(0, 100);
@@ -574,9 +582,9 @@ void readConvergence(const MapReader& root, CampaignSpec& spec) {
     if (l.name == "target_inertial_number" && spec.test.timeScaling == TimeScaling::None)
       q.failAt("name", "target_inertial_number has no effect with test.time_scaling: none",
                "test.time_scaling: frequency or density, or another setting");
-    const Range range = l.name == "time_step_factor"         ? Range{0, 1, true, false, ""}
+    const Range range = l.name == "time_step_factor"         ? kTimeStepFactorRange
                         : l.name == "target_inertial_number" ? Range{0, 1, true, false, ""}
-                        : l.name == "particles"              ? Range::closed(kMinParticles, 5'000'000)
+                        : l.name == "particles"              ? Range::closed(kMinParticles, kMaxParticles)
                                                              : Range{0, 2, true, false, ""};
     const std::string valuesAccepted = "a list of 2-20 distinct values, each " + range.text();
     const Node* values = q.list("values", 20, valuesAccepted);
@@ -584,7 +592,7 @@ void readConvergence(const MapReader& root, CampaignSpec& spec) {
     for (std::size_t j = 0; j < values->items.size(); ++j) {
       const std::string vpath = item(q.keyPath("values"), j);
       const double v = l.name == "particles"
-                           ? static_cast<double>(readInteger(m.document(), values->items[j], vpath, kMinParticles, 5'000'000))
+                           ? static_cast<double>(readInteger(m.document(), values->items[j], vpath, kMinParticles, kMaxParticles))
                            : readNumber(m.document(), values->items[j], vpath, range);
       if (std::find(l.values.begin(), l.values.end(), v) != l.values.end())
         yaml::fail(m.document(), values->items[j].mark, vpath, "repeats an earlier value", valuesAccepted);
@@ -696,6 +704,43 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
   d.trustRadius = m.number("trust_radius", 0.15, Range{0, 1, true, true, ""});
 }
 
+// What the keys imply, refused here so that check, triaxial and a run refuse the same files before any DEM
+// step: a fixed cell must hold a sample the generator can make, and the loading must give a finite time
+// step and frequency. Each refusal names the key that decides it.
+void checkDerived(const MapReader& root, const CampaignSpec& spec) {
+  const CampaignPlan plan = planCampaign(spec);
+  const SamplingSpec& s = spec.sample;
+  if (s.cellPolicy == CellPolicy::FixedCell &&
+      !(plan.particles >= kMinParticles && plan.particles <= kMaxParticles)) {
+    // The cell edge that holds n grains of this material at e0.
+    const auto edgeMm = [&](double n) {
+      return yaml::formatNumber(std::round(1e3 * std::cbrt(n * plan.meanParticleVolume * (1 + spec.consolidation.e0)) * 1e3) / 1e3);
+    };
+    const MapReader m = root.section("sample", keysOf("sample"));
+    m.failAt("cell_size_mm",
+             "holds about " + yaml::formatNumber(std::round(plan.particles)) + " grains of " + spec.material.name +
+                 " at e0 = " + yaml::formatNumber(spec.consolidation.e0) + ", outside [" +
+                 std::to_string(kMinParticles) + ", " + std::to_string(kMaxParticles) + "]",
+             "a cell of " + edgeMm(kMinParticles) + " to " + edgeMm(kMaxParticles) + " mm for this material");
+  }
+  for (std::size_t i = 0; i < plan.csaTimeStep.size(); ++i) {
+    const double dt = plan.csaTimeStep[i], f = plan.csaFrequency[i], n = plan.csaStepsPerCycle[i];
+    if (std::isfinite(dt) && dt > 0 && std::isfinite(f) && f > 0 && std::isfinite(n) && n >= 1) continue;
+    const auto sig3 = [](double x) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.3g", x);
+      return std::string(text);
+    };
+    const bool fixed = spec.numerics.fixedTimeStep > 0;
+    const MapReader m = root.section("numerics", keysOf("numerics"));
+    m.failAt(fixed ? "fixed_time_step_s" : "density_kg_m3",
+             std::string(fixed ? "" : "with contact.k_per_m and consolidation.sigma0_kPa ") + "gives a time step of " +
+                 sig3(dt) + " s, " + sig3(n) + " steps per cycle of " + sig3(f) + " Hz at CSA " +
+                 yaml::formatNumber(spec.test.csa[i] * 1e2) + " %",
+             "settings whose time step is finite and shorter than a loading cycle");
+  }
+}
+
 CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
   const std::vector<std::string> sections(keysOf("").begin() + 1, keysOf("").end());
   const std::string top = "a map with 'schema: 1' and the sections " + yaml::joinChoices(sections, " and ");
@@ -733,9 +778,11 @@ CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
   }
   readOutputs(root, spec.outputs);
   readCheckpoint(root, spec.checkpoint);
+  checkDerived(root, spec);
   readCampaignSection(root, options, spec);
   return spec;
 }
+
 
 }  // namespace
 

@@ -26,6 +26,7 @@ namespace sgf {
 // towards the paper's 3000-particle RVE.
 inline constexpr std::int64_t kMinParticles = 50;
 inline constexpr std::int64_t kRepresentativeParticles = 1000;
+inline constexpr std::int64_t kMaxParticles = 5'000'000;  // the sample generator's own cap
 std::string representativenessWarning(double particles);  // "" at or above kRepresentativeParticles
 
 inline constexpr int kCampaignSchemaVersion = 1;

@@ -113,13 +113,34 @@ std::vector<BadCase> cases() {
   c.push_back({"Infinity",
                lines({"schema: 1", "consolidation: {sigma0_kPa: .inf}"}),
                {"campaign.yaml:2:29: consolidation.sigma0_kPa: '.inf' is not a finite number",
-                "accepted: a number in (0, 100000] kPa"}});
+                "accepted: a number in [1, 100000] kPa"}});
   c.push_back({"NotANumber",
                lines({"schema: 1", "contact: {k_per_m: .nan}"}),
                {"contact.k_per_m: '.nan' is not a finite number"}});
   c.push_back({"Overflow",
                lines({"schema: 1", "numerics: {density_kg_m3: 1e400}"}),
                {"numerics.density_kg_m3: '1e400' is not a finite number"}});
+  // ---- values that are finite but imply an absurd sample or loading: refused by check as by triaxial -----
+  c.push_back({"VanishingPressure",
+               lines({"schema: 1", "consolidation: {sigma0_kPa: 1.0e-300}"}),
+               {"consolidation.sigma0_kPa: 1.0e-300 is out of range; accepted: a number in [1, 100000] kPa"}});
+  c.push_back({"VanishingStiffness",
+               lines({"schema: 1", "contact: {k_per_m: 1.0e-300}"}),
+               {"contact.k_per_m: 1.0e-300 is out of range; accepted: a number in [100000, 1e12] 1/m"}});
+  c.push_back({"UnstableTimeStepFactor",
+               lines({"schema: 1", "numerics: {time_step_factor: 1}"}),
+               {"numerics.time_step_factor: 1 is out of range; accepted: a number in (0, 0.85]"}});
+  c.push_back({"FixedCellTooLarge",
+               lines({"schema: 1", "sample: {cell_policy: fixed_cell, cell_size_mm: 1000}"}),
+               {"campaign.yaml:2:49: sample.cell_size_mm: holds about 217208717830 grains of Ottawa F65",
+                "outside [50, 5000000]; accepted: a cell of 0.613 to 28.447 mm for this material"}});
+  c.push_back({"FixedCellTooSmall",
+               lines({"schema: 1", "sample: {cell_policy: fixed_cell, cell_size_mm: 1.0e-300}"}),
+               {"sample.cell_size_mm: holds about 0 grains", "accepted: a cell of 0.613 to 28.447 mm"}});
+  c.push_back({"TimeStepLongerThanACycle",
+               lines({"schema: 1", "numerics: {fixed_time_step_s: 100000}"}),
+               {"numerics.fixed_time_step_s: gives a time step of 1e+05 s",
+                "accepted: settings whose time step is finite and shorter than a loading cycle"}});
   c.push_back({"NegativeCount",
                lines({"schema: 1", "sample: {realizations: -3}"}),
                {"campaign.yaml:2:24: sample.realizations: -3 is out of range; accepted: an integer in [1, 1000000]"}});
