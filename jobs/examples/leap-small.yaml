@@ -1,7 +1,7 @@
-# The time-scaled variant of leap.yaml: 1000 particles and the loading frequency raised until the
-# largest amplitude reaches the quasi-static limit I = 1e-3 (about 0.03 Hz instead of 0.0083 Hz,
-# about 4x fewer steps per cycle). Runs in a few minutes on one core. Its error against the full
-# case is stated in README.md ("Calibration curve").
+# leap.yaml on one 1000-particle sample: the calibrated law ottawa_f65_leap and the same time scaling
+# (each CSA at I = 1e-3 on its own). About a minute on one core; for trying settings, not for numbers:
+# one sample of 1000 particles scatters by about 30 % around the 3000-particle means of leap.yaml
+# (jobs/examples/calibration-report/).
 schema: 1
 
 campaign:
@@ -17,11 +17,7 @@ sample:
   particles: 1000
 
 contact:
-  k_per_m: 2.0e7
-  alpha_r: 3
-  friction_deg: 15
-  eta_r: 0.1
-  shear_ratio: 0.2
+  file: ottawa_f65_leap
 
 consolidation:
   sigma0_kPa: 100
@@ -32,6 +28,7 @@ test:
   max_cycles: 300
   time_scaling: frequency
   target_inertial_number: 1.0e-3
+  scale_each_csa: true
 
 numerics:
   density_kg_m3: 1.0e13

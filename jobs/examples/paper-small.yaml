@@ -20,11 +20,7 @@ sample:
   particles: 600
 
 contact:
-  k_per_m: 2.0e7
-  alpha_r: 3
-  friction_deg: 15
-  eta_r: 0.1
-  shear_ratio: 0.2
+  file: ottawa_f65_leap         # calibrated at full size; {file: paper_table1} is the paper's Table 1
 
 consolidation:
   sigma0_kPa: 200

@@ -21,12 +21,8 @@ sample:
   realizations: [30, 30, 30, 30, 50]
   particles: 3000
 
-contact:                        # the paper's Table 1 (../shared/reference/leap_targets.yaml)
-  k_per_m: 2.0e7
-  alpha_r: 3
-  friction_deg: 15
-  eta_r: 0.1
-  shear_ratio: 0.2
+contact:
+  file: ottawa_f65_leap         # calibrated at full size (calibration-report/); {file: paper_table1} is Table 1
 
 consolidation:
   sigma0_kPa: 200

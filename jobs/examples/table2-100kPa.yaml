@@ -1,13 +1,12 @@
-# The paper's Table 2 at full size (issue 5): θ of the Allotey–El Naggar degradation at nine strain
-# amplitudes, 0.05–0.4 %, at σ0 = 100 kPa, e0 = 0.608, the paper's Table 1 parameters, on three
-# ~3000-particle samples at the paper's 0.0083 Hz and ρ = 1e13 (about 17,000 steps per cycle).
-#   mpirun -n 4 sgf-mc jobs/examples/table2-100kPa.yaml && sgf-mc analyze table2-100kPa.h5
-# Cost (sgf-mc check prints the bounds): at most 1.4e11 particle-steps per sample (every test to the
-# 300-cycle cap), 6–8 core-hours. The Table 1 parameters do not liquefy below 0.125–0.15 %, so about
-# four tests per sample run to the cap and the rest stop after 15–120 cycles: about 4 core-hours per
-# sample, 12–20 core-hours in all. One task per sample, so up to three ranks work. Checkpoints
-# every 10 minutes; resume with the same command. jobs/examples/table2-small-100kPa.yaml is the
-# four-minute variant (300 particles, I = 5e-3, 150-cycle cap) whose numbers are in the README.
+# The paper's Table 2 at full size: θ of the Allotey–El Naggar degradation at nine strain amplitudes,
+# 0.05–0.4 %, at σ0 = 100 kPa, e0 = 0.608, with the calibrated law ottawa_f65_leap, on four ~3000-particle
+# samples; each CSA time-scaled on its own to I = 1e-3 (the calibration's setting).
+#   mpirun -n 2 sgf-mc jobs/examples/table2-100kPa.yaml && sgf-mc analyze table2-100kPa.h5
+# Cost, measured (jobs/examples/calibration-report/): see the report; one task per sample (its nine
+# tests in turn), so up to four ranks work. Checkpoints every 10 minutes; resume with the same command.
+# With `contact: {file: paper_table1}` and the paper's 0.0083 Hz (the earlier version of this file),
+# four tests per sample run to the 300-cycle cap: 12–20 core-hours per pressure.
+# jobs/examples/table2-small-100kPa.yaml is the minutes-long variant (300 particles, I = 5e-3).
 # The θ table of the report is Table 2; amplitudes whose tests never liquefy have no θ (censored).
 schema: 1
 
@@ -20,10 +19,10 @@ material:
 
 sample:
   cov: [0]
-  realizations: 3
+  realizations: 4
   particles: 3000
 
-contact: {k_per_m: 2.0e7, alpha_r: 3, friction_deg: 15, eta_r: 0.1, shear_ratio: 0.2}
+contact: {file: ottawa_f65_leap}
 
 consolidation:
   sigma0_kPa: 100
@@ -31,8 +30,10 @@ consolidation:
 
 test:
   csa_percent: [0.05, 0.075, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3, 0.4]
-  frequency_Hz: 0.0083
   max_cycles: 300
+  time_scaling: frequency
+  target_inertial_number: 1.0e-3
+  scale_each_csa: true
 
 numerics:
   density_kg_m3: 1.0e13

@@ -18,7 +18,7 @@ sample:
   realizations: 3
   particles: 300
 
-contact: {k_per_m: 2.0e7, alpha_r: 3, friction_deg: 15, eta_r: 0.1, shear_ratio: 0.2}
+contact: {file: ottawa_f65_leap}
 
 consolidation:
   sigma0_kPa: 200

@@ -1,6 +1,6 @@
 # Validation of the calibrated law at σ0 = 200 kPa, e0 = 0.604 against Vasko's strain-controlled tests
 # on Ottawa F65 (N_U = 9, 7 and 4 cycles at CSA 0.1, 0.2 and 0.4 %; the paper's fatigue line there is
-# k_s = 0.313, S1 = 1.093), ~3000 particles, five samples, each CSA time-scaled to I = 1e-3.
+# k_s = 0.313, S1 = 1.093), ~3000 particles, six samples, each CSA time-scaled to I = 1e-3.
 #   mpirun -n 2 sgf-mc jobs/examples/validation-200kPa.yaml && sgf-mc analyze validation-200kPa.h5
 # Cost, measured: about 3 core-minutes per sample; results in jobs/examples/calibration-report/.
 schema: 1
@@ -14,7 +14,7 @@ material:
 
 sample:
   cov: [0]
-  realizations: 5
+  realizations: 6
   particles: 3000
 
 contact:

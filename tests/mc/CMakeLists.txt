@@ -91,3 +91,10 @@ set_tests_properties(test_mc_threads_farm PROPERTIES LABELS mpi SKIP_RETURN_CODE
 add_test(NAME test_examples_check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples_check_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_examples_check PROPERTIES LABELS unit TIMEOUT 120)
+
+# calibration-small from Table 1 on the real DEM moves towards the calibrated law (about 3-5 min on 2 cores).
+add_test(NAME test_calibration_small_moves_to_the_calibrated_law
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibration_small_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
+                 ${MPIEXEC_EXECUTABLE})
+set_tests_properties(test_calibration_small_moves_to_the_calibrated_law PROPERTIES LABELS regression TIMEOUT 1500
+                     PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}")

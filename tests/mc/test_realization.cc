@@ -89,5 +89,40 @@ TEST(Realization, PartitionedSampleGivesTheSameResultOnAnyThreadCountAndAcrossAR
   EXPECT_EQ(resultBytes(resumed.result()), reference);
 }
 
+// The calibrated law (io/materials/laws/ottawa_f65_leap.yaml) on a small sample: 600 particles at
+// 100 kPa, e0 0.608, CSA 0.4 %, I = 1e-3. Measured on campaign seeds 1-8 (one sample each, 2026-12-18):
+// N_U 1.96-5.56 (geometric mean 3.2; seed 1: 2.92), CSR 0.54-1.08; Table 1 on the same samples: N_U 8.3-15.6,
+// 1.8-5.5 times the calibrated law's (seed 1: 13.8, 4.7 times). The band below is the seeds' range widened by
+// about a quarter: the sample of seed 1 must liquefy inside it, and Table 1 must need at least twice its cycles.
+CampaignSpec small(const std::string& law) {
+  const std::string text = "schema: 1\ncampaign: {name: small600, seed: 1}\nmaterial: {file: ottawa_f65}\n"
+                           "sample: {cov: [0], realizations: 1, particles: 600}\ncontact: {file: " + law + "}\n"
+                           "consolidation: {sigma0_kPa: 100, e0: 0.608}\n"
+                           "test: {csa_percent: [0.4], max_cycles: 30, time_scaling: frequency, "
+                           "target_inertial_number: 1.0e-3}\n";
+  return parseCampaign("small600.yaml", text);
+}
+
+const CyclicTestResult& runToEnd(RealizationRun& run) {
+  while (!run.advance(50000)) {
+  }
+  EXPECT_TRUE(run.result().failure.empty()) << run.result().failure;
+  EXPECT_EQ(run.result().tests.size(), 1u);
+  return run.result().tests.at(0).result;
+}
+
+TEST(Realization, CalibratedLawLiquefiesASmallSampleAt04PercentWithinItsBand) {
+  RealizationRun calibrated(small("ottawa_f65_leap"), TaskKey{0, 0, 0, {}});
+  const CyclicTestResult& c = runToEnd(calibrated);
+  ASSERT_TRUE(c.byDegradation.met);
+  EXPECT_GE(c.byDegradation.cycles, 1.5);
+  EXPECT_LE(c.byDegradation.cycles, 7.0);
+  EXPECT_GE(c.csr, 0.5);
+  EXPECT_LE(c.csr, 1.1);
+  RealizationRun table1(small("paper_table1"), TaskKey{0, 0, 0, {}});
+  const CyclicTestResult& t = runToEnd(table1);
+  EXPECT_GE(t.byDegradation.cycles, 2 * c.byDegradation.cycles);
+}
+
 }  // namespace
 }  // namespace sgf
