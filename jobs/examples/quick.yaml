@@ -17,6 +17,9 @@ sample:
   realizations: 3
   particles: 300                # the paper's converged RVE has about 3000
 
+contact:
+  file: ottawa_f65_leap         # calibrated at full size (jobs/examples/calibration-report/)
+
 consolidation:
   sigma0_kPa: 100
   e0: 0.608

@@ -278,6 +278,8 @@ TEST(Campaign, ExamplesLoad) {
   EXPECT_EQ(q.test.csa, (std::vector<double>{0.002, 0.004}));
   EXPECT_EQ(q.tests(), 12u);
   EXPECT_EQ(q.test.timeScaling, TimeScaling::Frequency);
+  EXPECT_EQ(q.contact.lawName, "ottawa_f65_leap");  // the main job runs the calibrated law
+  EXPECT_DOUBLE_EQ(q.contact.frictionDeg, 12.01);
   EXPECT_EQ(q.storePath, std::string(SGF_SOURCE_DIR) + "/jobs/examples/quick.h5");
 
   const CampaignSpec c = loadCampaign(SGF_SOURCE_DIR "/jobs/examples/consolidation.yaml");
