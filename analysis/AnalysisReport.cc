@@ -282,12 +282,20 @@ Plot deltaCurves(const CampaignAnalysis& a, std::size_t cov) {
   p.ylabel = "δ_N";
   p.ymin = 0;
   p.ymax = 1.05;
+  p.xmin = 1;  // cycles count from 1: the axis starts where the data do
   const std::size_t C = a.csa.size();
+  // Two realizations per CSA while the legend stays readable; one each for a long amplitude list, with
+  // the legend beside the plot and a log axis when the amplitudes' N_U span more than a decade.
+  const int perCsa = C > 3 ? 1 : 2;
+  if (C > 3) p.legend = "outside right top";
+  double shortest = INFINITY, longest = 0;
   for (std::size_t c = 0; c < C; ++c) {
     int shown = 0;
     for (const AnalyzedTest& t : a.tests) {
       if (t.covIndex != cov || t.csaIndex != c || t.state != TestState::Liquefied || !t.thetaFitted) continue;
-      if (shown++ == 2) break;
+      if (shown++ == perCsa) break;
+      shortest = std::min(shortest, t.nu);
+      longest = std::max(longest, static_cast<double>(t.delta.size()));
       PlotSeries d{"CSA " + percent(t.csa) + " %, realization " + std::to_string(t.realization), {}, {}, {}, {}, {},
                    PlotStyle::Points};
       for (std::size_t k = 0; k < t.delta.size(); ++k) {
@@ -306,6 +314,7 @@ Plot deltaCurves(const CampaignAnalysis& a, std::size_t cov) {
       p.series.push_back(m);
     }
   }
+  p.logx = longest > 10 * shortest;
   return p;
 }
 

@@ -5,12 +5,11 @@
 # Every key not written here takes its default; the commented lines show the defaults.
 #
 # The ensemble, seismic-ensemble.csv, is the `ensemble.csv` that `sgf-mc analyze` wrote for the DEM
-# campaign jobs/examples/paper-small.yaml (600 particles, time-scaled: README "The paper's Monte Carlo
-# study"). Its COV = 0.05 level has only 3 usable realizations (most 0.1 % tests were censored at its
-# 60-cycle cap, so their fatigue line rests on two CSAs or none), so the example uses COV = 0.1 (9).
-# The paper's COV = 0.05 ensemble comes from jobs/examples/paper.yaml; any file with the columns
-# cov,realization,ks,s1,delta_f,theta_csa<A>,nu_csa<A> works. Rows with NaN k_s, S1 or θ are skipped
-# and counted.
+# campaign jobs/examples/paper-small.yaml on the calibrated law ottawa_f65_leap (600 particles,
+# time-scaled: README "The paper's Monte Carlo study"); its COV = 0.05 level, the paper's, has 6 usable
+# realizations. The paper's full COV = 0.05 ensemble comes from jobs/examples/paper.yaml; any file
+# with the columns cov,realization,ks,s1,delta_f,theta_csa<A>,nu_csa<A> works. Rows with NaN k_s, S1
+# or θ are skipped and counted. Measured: 8.6 s on 2 cores (jobs/examples/seismic-report/).
 schema: 1
 
 seismic:
@@ -53,7 +52,7 @@ structure:
 
 degradation:
   ensemble: seismic-ensemble.csv
-  cov: 0.1                      # the paper uses 0.05 (see the header)
+  cov: 0.05                     # the paper's level (6 usable realizations here)
   csa_percent: 0.2              # θ at this CSA (the paper's choice)
   # delta_f: 0.05               # overrides the ensemble's δ_f when given
   # csr_threshold: 0.05         # cycles below this CSR do no damage

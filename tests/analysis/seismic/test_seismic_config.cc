@@ -148,7 +148,7 @@ TEST_F(SeismicFile, EnsembleErrorsNameFileLineAndColumn) {
 
 TEST(SeismicExample, ShippedFilesLoad) {
   const SeismicSpec s = loadSeismicConfig(kSource + "/jobs/examples/seismic.yaml", options());
-  EXPECT_GE(s.ensemble.members.size(), 8u);
+  EXPECT_EQ(s.ensemble.members.size(), 6u);  // the calibrated paper-small at COV 0.05: every row usable
   EXPECT_EQ(s.events.size(), 2u);
   const TurbineSpec t = loadTurbineFile(kSource + "/analysis/seismic/turbines/iea15mw_monopile.yaml");
   EXPECT_DOUBLE_EQ(t.pileZBottom, -75);
