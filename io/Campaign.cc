@@ -681,15 +681,15 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
     x.csr = t.number("csr", 0, Range{0, 10, true, false, ""});
     x.csrWeight = t.number("csr_weight", x.csr > 0 ? 1 : 0, Range::closed(0, 1e6));
     if (x.csrWeight > 0 && !(x.csr > 0)) t.failAt("csr_weight", "is given without csr", "csr: the CSR to match, in (0, 10]");
+    if (static_cast<double>(spec.test.maxCycles) <= x.cycles)
+      t.failAt("cycles", yaml::formatNumber(x.cycles) + " is not below test.max_cycles = " + std::to_string(spec.test.maxCycles),
+               "targets below the cycle cap (raise test.max_cycles)");
     x.maxCycles = t.integer("max_cycles", spec.test.maxCycles, 1, spec.test.maxCycles, "cycles");
     if (static_cast<double>(x.maxCycles) <= x.cycles)
       t.failAt("max_cycles", std::to_string(x.maxCycles) + " is not above the target's cycles " + yaml::formatNumber(x.cycles),
                "a cap above the target (a test censored below its target tells the optimiser nothing)");
     for (double csa : spec.test.csa)
       if (csa == x.csa) t.failAt("csa_percent", "repeats an earlier target's CSA", accepted);
-    if (static_cast<double>(spec.test.maxCycles) <= x.cycles)
-      t.failAt("cycles", yaml::formatNumber(x.cycles) + " is not below test.max_cycles = " + std::to_string(spec.test.maxCycles),
-               "targets below the cycle cap (raise test.max_cycles)");
     spec.test.csa.push_back(x.csa);
     spec.test.csaMaxCycles.push_back(x.maxCycles);
     d.targets.push_back(x);

@@ -226,17 +226,17 @@ TEST(Points, BadDesignsAreRefusedNamingTheKey) {
     }
   };
   const std::string head = "schema: 1\ncampaign: {type: morris}\n";
-  refuse(head + "sample: {cov: [0, 0.1]}\nmorris: {parameters: [{name: k_per_m, lo: 1, hi: 2}]}\n", "sample.cov");
+  refuse(head + "sample: {cov: [0, 0.1]}\nmorris: {parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}]}\n", "sample.cov");
   refuse(head + "morris: {parameters: [{name: stiffness, lo: 1, hi: 2}]}\n", "is not a parameter a point can set");
-  refuse(head + "morris: {levels: 5, parameters: [{name: k_per_m, lo: 1, hi: 2}]}\n", "morris.levels");
+  refuse(head + "morris: {levels: 5, parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}]}\n", "morris.levels");
   refuse(head + "morris: {parameters: [{name: eta_r, lo: 2, hi: 1}]}\n", "is not above lo");
   refuse("schema: 1\ncampaign: {type: calibrate}\ntest: {csa_percent: [0.2]}\n"
-         "calibrate: {parameters: [{name: k_per_m, lo: 1, hi: 2}], targets: [{csa_percent: 0.2, cycles: 5}]}\n",
+         "calibrate: {parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}], targets: [{csa_percent: 0.2, cycles: 5}]}\n",
          "test.csa_percent");
   refuse("schema: 1\ncampaign: {type: calibrate}\ntest: {max_cycles: 50}\n"
-         "calibrate: {parameters: [{name: k_per_m, lo: 1, hi: 2}], targets: [{csa_percent: 0.05, cycles: 97}]}\n",
+         "calibrate: {parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}], targets: [{csa_percent: 0.05, cycles: 97}]}\n",
          "test.max_cycles");
-  refuse("schema: 1\nmorris: {parameters: [{name: k_per_m, lo: 1, hi: 2}]}\n", "campaign.type: morris");
+  refuse("schema: 1\nmorris: {parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}]}\n", "campaign.type: morris");
   refuse("schema: 1\ncampaign: {type: convergence}\nconvergence: {settings: [{name: target_inertial_number, values: [1, 2]}]}\n",
          "test.time_scaling");
   refuse("schema: 1\ncampaign: {type: convergence}\nconvergence: {settings: [{name: skin, values: [0.1, 0.2]}]}\n",

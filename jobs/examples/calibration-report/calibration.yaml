@@ -1,14 +1,15 @@
-# The LEAP calibration at full size (METHOD.md §8): k, μ, α_r and η_r (υ = 0.2 fixed) against the LEAP
+# The LEAP calibration at full size (core/README.md): k, μ, α_r and η_r (υ = 0.2 fixed) against the LEAP
 # cycles to liquefaction of Ottawa F65 at e0 = 0.608, σ0 = 100 kPa (4.87, 14 and 97 at 0.2, 0.1 and 0.05 %)
 # and against the first cycle's stress, the paper's fatigue line CSR = 1.049 − 0.286·log10 N_U at those
-# N_U (0.852, 0.721, 0.481), ~3000 particles, four samples per evaluation (the same at every point).
+# N_U (0.852, 0.721, 0.481), ~3000 particles, two samples per evaluation (the same at every point).
 # Gauss–Newton on the residuals: a first model of 5 points (the start and one step per parameter), then
 # one point per iteration. Each CSA is time-scaled on its own to an inertial number of 1e-3, and a test
 # ends at its target's cap (about three times the target) once its evaluation is decided.
 #   mpirun -n 2 sgf-mc jobs/examples/calibration.yaml      (report in calibration-calibration/)
-# Cost, measured (jobs/examples/calibration-report/): about 125 core-seconds per sample and evaluation
-# (consolidation 20 s, the three tests 105 s), 8–9 core-minutes per evaluation, 16 evaluations in about
-# 2.3 core-hours (70 minutes on 2 cores). The result ships as io/materials/ottawa_f65_leap.yaml.
+# Start: chosen from a first run's six points (jobs/examples/calibration-report/surface.csv).
+# Cost, measured 2026-12-18: 12 evaluations x 2 samples in 43 min on 2 cores (1.4 core-hours; about
+# 2 core-minutes per sample and evaluation, consolidation 20-30 s of it). The result ships as
+# io/materials/laws/ottawa_f65_leap.yaml; history and validation in jobs/examples/calibration-report/.
 schema: 1
 
 campaign:
