@@ -1,4 +1,4 @@
-# Tests mirror the source tree. Labels: unit, mpi, regression, stability, bench, slurm (see README "Tests").
+# Tests mirror the source tree. Labels: unit, mpi, regression, stability, fuzz, bench, slurm (see README "Tests").
 include(GoogleTest)
 # tests/TestSupport.h for every test folder.
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
