@@ -1,5 +1,5 @@
 # Error against run time (issue 6): the reference test of the issue (Ottawa F65, 100 kPa, e0 = 0.608,
-# CSA 0.2 %, the paper's Table 1 parameters) over ladders of the settings that trade accuracy for time
+# CSA 0.2 %, the calibrated law ottawa_f65_leap) over ladders of the settings that trade accuracy for time
 # (time-step factor, inertial number of the time scaling, particle count, Verlet skin), one at a time
 # around c = 0.5, I = 1e-3, 3000 particles, skin 0.3, each on the same 8 samples.
 #   mpirun -n 64 sgf-mc jobs/examples/convergence.yaml && sgf-mc analyze convergence.h5

@@ -1,7 +1,7 @@
 # The paper's Table 2 in minutes (issue 5): θ of the Allotey–El Naggar degradation at nine strain
-# amplitudes, 0.05–0.4 %, at σ0 = 200 kPa, e0 = 0.608, the paper's Table 1 parameters, on three
+# amplitudes, 0.05–0.4 %, at σ0 = 200 kPa, e0 = 0.608, the calibrated law ottawa_f65_leap, on three
 # 300-particle samples at I = 5e-3 with a 150-cycle cap (the paper: one ~3000-particle sample at
-# 0.0083 Hz; that is jobs/examples/leap.yaml's cost per amplitude, 30–60 core-minutes each).
+# 0.0083 Hz; the full-size campaign, table2-200kPa.yaml, takes about 13 minutes on 2 cores).
 #   mpirun -n 2 sgf-mc jobs/examples/table2-small-200kPa.yaml && sgf-mc analyze table2-small-200kPa.h5
 # The θ table of the report is Table 2; amplitudes whose tests never liquefy have no θ (censored).
 schema: 1
