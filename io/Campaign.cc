@@ -19,7 +19,6 @@
 
 namespace sgf {
 
-
 namespace fs = std::filesystem;
 using yaml::Document;
 using yaml::MapReader;
