@@ -12,6 +12,7 @@
 #endif
 
 #include "BinaryStream.h"
+#include "ContactBatch.h"
 #include "Error.h"
 #include "Partition.h"
 
@@ -40,6 +41,7 @@ void Engine::addParticle(const Vec3& x, double radius, std::uint64_t id) {
   const double volume = 4.0 / 3.0 * kPi * radius * radius * radius;
   p_.mass[i] = settings_.density * volume;
   p_.inertia[i] = 0.4 * p_.mass[i] * radius * radius;
+  p_.refreshInverse(i);
   p_.stiffness[i] = particleStiffness(law_, radius);
   solidVolume_ += volume;
   list_.rowStart.clear();  // the list no longer matches the particles
@@ -79,6 +81,7 @@ void Engine::setDensity(double density) {
   for (std::size_t i = 0; i < p_.size(); ++i) {
     p_.mass[i] *= ratio;
     p_.inertia[i] *= ratio;
+    p_.refreshInverse(i);
   }
   if (ledgerStarted_) ledger_.parameterJumps += kinetic_ * (ratio - 1);
   kinetic_ *= ratio;
@@ -307,7 +310,7 @@ void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSu
   };
   for (std::size_t i = lo; i < hi; ++i) {
     const double m = p_.mass[i], inertia = p_.inertia[i];
-    const double invM = 1.0 / m, invI = 1.0 / inertia;
+    const double invM = p_.inverseMass[i], invI = p_.inverseInertia[i];
     Vec3& v = p_.v[i];
     Vec3& w = p_.omega[i];
     const Vec3& f = p_.force[i];
@@ -477,9 +480,46 @@ void Engine::gatherCutContacts(std::size_t part) {
   }
 }
 
+namespace {
+// The batched law compiled twice, for AVX2 (four pairs per instruction) and for the x86-64 baseline
+// (two), picked at load time by the CPU. Both are the same IEEE operations lane by lane, so the choice
+// changes the speed and never a bit of the result.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SGF_BATCH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SGF_BATCH_CLONES
+#endif
+SGF_BATCH_CLONES void evaluateRolling(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
+  b.evaluate<true, false>(n, law, dt);
+}
+SGF_BATCH_CLONES void evaluateRollingTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
+  b.evaluate<true, true>(n, law, dt);
+}
+SGF_BATCH_CLONES void evaluateTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
+  b.evaluate<false, true>(n, law, dt);
+}
+SGF_BATCH_CLONES void evaluateSliding(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
+  b.evaluate<false, false>(n, law, dt);
+}
+#undef SGF_BATCH_CLONES
+
+template <bool Rolling, bool Twisting>
+void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
+  if constexpr (Rolling && Twisting) evaluateRollingTwisting(b, n, law, dt);
+  else if constexpr (Rolling) evaluateRolling(b, n, law, dt);
+  else if constexpr (Twisting) evaluateTwisting(b, n, law, dt);
+  else evaluateSliding(b, n, law, dt);
+}
+}  // namespace
+
 // The pair loop over rows [lo, hi), written once; the law's optional parts are compiled in or out.
 // Partitioned: a partner at or beyond hi belongs to a later part, and its force and torque go to the
 // next cut slot instead (zero when the pair does not touch), in candidate order.
+//
+// Three phases per batch of touching pairs: find them (about half the candidates touch, in no pattern
+// a branch predictor could learn, so the append is branch-free) and gather their inputs; evaluate the
+// law over the batch (ContactBatch.h); add the results to the particles in candidate order. The sums
+// run in exactly the order of a one-pair loop, so the trajectory is bit-identical to it.
 template <bool Rolling, bool Twisting, bool Partitioned>
 void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
   const CundallStrackConstants law(law_);
@@ -492,6 +532,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   const double* k = p_.stiffness.data();
   Vec3* force = p_.force.data();
   Vec3* torque = p_.torque.data();
+  const std::int32_t* rowStart = list_.rowStart.data();
   const std::int32_t* partner = list_.partner.data();
   const std::uint8_t* shift = list_.shift.data();
   std::uint8_t* active = list_.active.data();
@@ -499,17 +540,63 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   Vec3* rolling = Rolling ? list_.rollingMoment.data() : nullptr;
   double* twisting = Twisting ? list_.twistingMoment.data() : nullptr;
 
+  ContactBatch batch;  // on the stack: one per thread of a partitioned scene
+  constexpr int kSize = ContactBatch::kSize;
+  std::int32_t slotOf[kSize], rowOf[kSize];
+  Vec3 branchOf[kSize];
+  Vec3* fjOf[kSize];
+  Vec3* tjOf[kSize];
+
   Mat3 moment = Mat3::Zero();
   double friction = 0, rollingLoss = 0;
   std::size_t contacts = 0;
   std::size_t slot = 0;
+  // The row whose sums are open, and its sums; rows close in order (force[i] += fi), touching or not.
+  std::size_t open = lo;
+  Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
 
+  const auto flush = [&](int n) {
+    evaluateBatch<Rolling, Twisting>(batch, n, law, dt);
+    for (int m = 0; m < n; ++m) {
+      const auto i = static_cast<std::size_t>(rowOf[m]);
+      for (; open < i; ++open) {
+        force[open] += fi;
+        torque[open] += ti;
+        fi.setZero();
+        ti.setZero();
+      }
+      const std::int32_t c = slotOf[m];
+      shear[c] = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
+      friction += batch.friction[m];
+      const Vec3 f(batch.fx[m], batch.fy[m], batch.fz[m]);
+      fi -= f;
+      *fjOf[m] += f;
+      ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);
+      *tjOf[m] += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
+      if constexpr (Rolling) {
+        const Vec3 mr(batch.mx[m], batch.my[m], batch.mz[m]);
+        rollingLoss += batch.rollingLoss[m];
+        rolling[c] = mr;
+        ti -= mr;
+        *tjOf[m] += mr;
+      }
+      if constexpr (Twisting) {
+        const Vec3 mt(batch.twx[m], batch.twy[m], batch.twz[m]);
+        rollingLoss += batch.twistingLoss[m];
+        twisting[c] = batch.mt[m];
+        ti -= mt;
+        *tjOf[m] += mt;
+      }
+      moment.noalias() += f * branchOf[m].transpose();
+    }
+  };
+
+  int n = 0;
   for (std::size_t i = lo; i < hi; ++i) {
     const Vec3 xi = x[i], vi = v[i], wi = w[i];
     const double ri = r[i], ki = k[i];
-    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    const std::int32_t end = list_.rowStart[i + 1];
-    for (std::int32_t c = list_.rowStart[i]; c < end; ++c) {
+    const std::int32_t end = rowStart[i + 1];
+    for (std::int32_t c = rowStart[i]; c < end; ++c) {
       const std::int32_t j = partner[c];
       Vec3* fj = force + j;
       Vec3* tj = torque + j;
@@ -525,7 +612,8 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       const Vec3 branch = x[j] + shifts[shift[c]] - xi;
       const double d2 = branch.squaredNorm();
       const double rj = r[j], reach = ri + rj;
-      if (d2 >= reach * reach) {
+      const bool touches = d2 < reach * reach;
+      if (!touches) {
         if (active[c]) {
           active[c] = 0;
           shear[c].setZero();
@@ -536,59 +624,36 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       }
       active[c] = 1;
       ++contacts;
-      const double dist = std::sqrt(d2);
-      const Vec3 nrm = branch / dist;
-      const double overlap = reach - dist;
-      const double kn = law.normalStiffness(ki, k[j]);
-      const double fn = kn * overlap;
-      const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
-
-      // Relative velocity of j's material point against i's at the contact point.
-      const Vec3 vc = v[j] - vi + l * branch - (aj * w[j] + ai * wi).cross(nrm);
-      const Vec3 vt = vc - vc.dot(nrm) * nrm;
-      const double kt = law.shearRatio * kn;
-      Vec3 stored = shear[c];
-      rotateIntoPlane(stored, nrm);
-      const Vec3 slide = vt * dt;
-      Vec3 fs = stored - kt * slide;
-      friction += slipVector(fs, stored, slide, fn * law.tanFriction, kt);
-      shear[c] = fs;
-
-      const Vec3 f = fn * nrm + fs;
-      fi -= f;
-      *fj += f;
-      const Vec3 tq = fs.cross(nrm);  // = −n × F_s: the shear force's moment about each centre per unit arm
-      ti += ai * tq;
-      *tj += aj * tq;
-
-      if constexpr (Rolling || Twisting) {
-        const Vec3 wr = w[j] - wi;
-        const double capArm = fn * std::min(ri, rj);
-        if constexpr (Rolling) {
-          const double kr = law.alphaR * kt * ri * rj;
-          Vec3 stored = rolling[c];
-          rotateIntoPlane(stored, nrm);
-          const Vec3 roll = (wr - wr.dot(nrm) * nrm) * dt;
-          Vec3 mr = stored - kr * roll;
-          rollingLoss += slipVector(mr, stored, roll, law.etaR * capArm, kr);
-          rolling[c] = mr;
-          ti -= mr;
-          *tj += mr;
-        }
-        if constexpr (Twisting) {
-          const double ktw = law.alphaTw * kt * ri * rj;
-          const double twist = wr.dot(nrm) * dt;
-          double mt = twisting[c] - ktw * twist;
-          rollingLoss += slipScalar(mt, twisting[c], twist, law.etaTw * capArm, ktw);
-          twisting[c] = mt;
-          ti -= mt * nrm;
-          *tj += mt * nrm;
-        }
+      const Vec3 lb = l * branch;
+      slotOf[n] = c;
+      rowOf[n] = static_cast<std::int32_t>(i);
+      branchOf[n] = branch;
+      fjOf[n] = fj;
+      tjOf[n] = tj;
+      batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;
+      batch.ri[n] = ri; batch.rj[n] = rj; batch.ki[n] = ki; batch.kj[n] = k[j];
+      batch.vix[n] = vi[0]; batch.viy[n] = vi[1]; batch.viz[n] = vi[2];
+      batch.vjx[n] = v[j][0]; batch.vjy[n] = v[j][1]; batch.vjz[n] = v[j][2];
+      batch.wix[n] = wi[0]; batch.wiy[n] = wi[1]; batch.wiz[n] = wi[2];
+      batch.wjx[n] = w[j][0]; batch.wjy[n] = w[j][1]; batch.wjz[n] = w[j][2];
+      batch.lbx[n] = lb[0]; batch.lby[n] = lb[1]; batch.lbz[n] = lb[2];
+      batch.sx[n] = shear[c][0]; batch.sy[n] = shear[c][1]; batch.sz[n] = shear[c][2];
+      if constexpr (Rolling) {
+        batch.mx[n] = rolling[c][0]; batch.my[n] = rolling[c][1]; batch.mz[n] = rolling[c][2];
       }
-      moment.noalias() += f * branch.transpose();
+      if constexpr (Twisting) batch.mt[n] = twisting[c];
+      if (++n == kSize) {
+        flush(n);
+        n = 0;
+      }
     }
-    force[i] += fi;
-    torque[i] += ti;
+  }
+  flush(n);
+  for (; open < hi; ++open) {
+    force[open] += fi;
+    torque[open] += ti;
+    fi.setZero();
+    ti.setZero();
   }
 
   sums.moment = moment;
@@ -737,6 +802,10 @@ Engine Engine::load(std::istream& in) {
   getVector(in, p.inertia); getVector(in, p.stiffness);
   p.x.resize(p.s.size());
   for (std::size_t i = 0; i < p.s.size(); ++i) p.x[i] = e.cell_.h() * p.s[i];
+  p.inverseMass.resize(p.mass.size());
+  p.inverseInertia.resize(p.mass.size());
+  if (p.inertia.size() != p.mass.size()) throw Error(ErrorKind::Runtime, "engine state inconsistent (array sizes differ)");
+  for (std::size_t i = 0; i < p.mass.size(); ++i) p.refreshInverse(i);
   ContactList& c = e.list_;
   getVector(in, c.rowStart); getVector(in, c.partner); getVector(in, c.shift); getVector(in, c.active);
   getVector(in, c.shearForce); getVector(in, c.rollingMoment); getVector(in, c.twistingMoment); getVector(in, c.s0);

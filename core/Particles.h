@@ -21,15 +21,23 @@ struct Particles {
   std::vector<double> mass;         // [kg]
   std::vector<double> inertia;      // [kg·m²], 2/5·m·r²
   std::vector<double> stiffness;    // per-particle spring k_i [N/m] of the contact law (METHOD.md §2)
+  // Derived from mass and inertia (refreshInverse), so the integrator multiplies instead of dividing;
+  // 1/m is the same double wherever it is computed, so the trajectory is bit-identical either way.
+  std::vector<double> inverseMass, inverseInertia;
 
   std::size_t size() const { return radius.size(); }
 
   /// Reorders every array so that new index k holds the particle at old index order[k].
   void permute(const std::vector<std::size_t>& order);
+  void refreshInverse(std::size_t i) {
+    inverseMass[i] = 1.0 / mass[i];
+    inverseInertia[i] = 1.0 / inertia[i];
+  }
 
   void resize(std::size_t n) {
     id.resize(n); s.resize(n); x.resize(n); v.resize(n); omega.resize(n); force.resize(n);
     torque.resize(n); radius.resize(n); mass.resize(n); inertia.resize(n); stiffness.resize(n);
+    inverseMass.resize(n); inverseInertia.resize(n);
   }
 };
 
@@ -47,7 +55,7 @@ inline void Particles::permute(const std::vector<std::size_t>& order) {
   permuteArray(id, order); permuteArray(s, order); permuteArray(x, order); permuteArray(v, order);
   permuteArray(omega, order); permuteArray(force, order); permuteArray(torque, order);
   permuteArray(radius, order); permuteArray(mass, order); permuteArray(inertia, order);
-  permuteArray(stiffness, order);
+  permuteArray(stiffness, order); permuteArray(inverseMass, order); permuteArray(inverseInertia, order);
 }
 
 }  // namespace sgf

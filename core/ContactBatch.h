@@ -1,0 +1,151 @@
+#pragma once
+// The Cundall–Strack law (CundallStrack.h) evaluated for a batch of touching pairs at once, in
+// structure-of-arrays form, so the compiler runs it over several pairs per instruction.
+//
+// Why: one contact is a chain of dependent square roots and divisions (distance, normal, the two
+// rotations into the contact plane, the caps) a few hundred cycles long, and a contact's 600
+// instructions overflow the out-of-order window, so the one-pair loop ran at the chain's latency.
+// Lane by lane this is the same IEEE arithmetic as the scalar law, in the same order (no contraction,
+// no reassociation; the caps are selects of values computed either way), so the trajectory is
+// bit-identical to the scalar loop it replaced (tests/core/test_contact_batch.cc checks it pair by pair).
+// The engine gathers the inputs, calls evaluate(), and adds the outputs to the particles in candidate
+// order, which fixes every sum.
+#include <cmath>
+#include <cstdint>
+
+#include "CundallStrack.h"
+
+namespace sgf {
+
+struct ContactBatch {
+  static constexpr int kSize = 64;
+  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², radii, particle springs, velocities,
+  // angular velocities, L·l, and the stored shear force and rolling and twisting moments.
+  double bx[kSize], by[kSize], bz[kSize], d2[kSize];
+  double ri[kSize], rj[kSize], ki[kSize], kj[kSize];
+  double vix[kSize], viy[kSize], viz[kSize], vjx[kSize], vjy[kSize], vjz[kSize];
+  double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
+  double lbx[kSize], lby[kSize], lbz[kSize];
+  double sx[kSize], sy[kSize], sz[kSize];     // shear force in, then out
+  double mx[kSize], my[kSize], mz[kSize];     // rolling moment in, then out
+  double mt[kSize];                           // twisting moment in, then out
+  // Outputs: the force on j, a_i·(F_s × n) and a_j·(F_s × n), the twisting moment vector, dissipations.
+  double fx[kSize], fy[kSize], fz[kSize];
+  double tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
+  double twx[kSize], twy[kSize], twz[kSize];
+  double friction[kSize], rollingLoss[kSize], twistingLoss[kSize];
+
+  template <bool Rolling, bool Twisting>
+  void evaluate(int n, const CundallStrackConstants& law, double dt);
+};
+
+namespace batch {
+// rotateIntoPlane, lane by lane, branch-free.
+__attribute__((always_inline)) inline void rotateIntoPlane(double& x, double& y, double& z, double nx, double ny,
+                                                           double nz) {
+  const double before = x * x + y * y + z * z;
+  const double along = x * nx + y * ny + z * nz;
+  const double px = x - along * nx, py = y - along * ny, pz = z - along * nz;
+  const double after = px * px + py * py + pz * pz;
+  const double scale = std::sqrt(before / after);
+  const bool keep = before == 0, rescale = after > 0;
+  x = keep ? x : (rescale ? px * scale : px);
+  y = keep ? y : (rescale ? py * scale : py);
+  z = keep ? z : (rescale ? pz * scale : pz);
+}
+
+// slipVector, lane by lane: caps the trial (tx, ty, tz) = stored − stiffness·step and returns the loss.
+__attribute__((always_inline)) inline double slipVector(double& tx, double& ty, double& tz, double sx, double sy,
+                                                        double sz, double ux, double uy, double uz, double cap,
+                                                        double stiffness) {
+  const double t2 = tx * tx + ty * ty + tz * tz;
+  const bool slips = !(t2 <= cap * cap);
+  const double factor = cap / std::sqrt(t2);
+  tx = slips ? tx * factor : tx;
+  ty = slips ? ty * factor : ty;
+  tz = slips ? tz * factor : tz;
+  const double work = (sx + tx) * ux + (sy + ty) * uy + (sz + tz) * uz;
+  const double stored2 = sx * sx + sy * sy + sz * sz;
+  return slips ? -0.5 * work - (cap * cap - stored2) / (2 * stiffness) : 0.0;
+}
+}  // namespace batch
+
+template <bool Rolling, bool Twisting>
+__attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const CundallStrackConstants& law, double dt) {
+  const double sf = law.stiffnessFactor, ups = law.shearRatio, tanF = law.tanFriction;
+  const double alphaR = law.alphaR, etaR = law.etaR, alphaTw = law.alphaTw, etaTw = law.etaTw;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC ivdep
+#endif
+  for (int m = 0; m < n; ++m) {
+    const double dist = std::sqrt(d2[m]);
+    const double nx = bx[m] / dist, ny = by[m] / dist, nz = bz[m] / dist;
+    const double reach = ri[m] + rj[m];
+    const double overlap = reach - dist;
+    const double kn = sf * ki[m] * kj[m] / (ki[m] + kj[m]);
+    const double fn = kn * overlap;
+    const double ai = ri[m] - 0.5 * overlap, aj = rj[m] - 0.5 * overlap;
+
+    // Relative velocity of j's material point against i's at the contact point.
+    const double ax = aj * wjx[m] + ai * wix[m], ay = aj * wjy[m] + ai * wiy[m], az = aj * wjz[m] + ai * wiz[m];
+    const double vcx = vjx[m] - vix[m] + lbx[m] - (ay * nz - az * ny);
+    const double vcy = vjy[m] - viy[m] + lby[m] - (az * nx - ax * nz);
+    const double vcz = vjz[m] - viz[m] + lbz[m] - (ax * ny - ay * nx);
+    const double vn = vcx * nx + vcy * ny + vcz * nz;
+    const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
+    const double kt = ups * kn;
+
+    double stx = sx[m], sty = sy[m], stz = sz[m];
+    batch::rotateIntoPlane(stx, sty, stz, nx, ny, nz);
+    const double slx = vtx * dt, sly = vty * dt, slz = vtz * dt;
+    double fsx = stx - kt * slx, fsy = sty - kt * sly, fsz = stz - kt * slz;
+    friction[m] = batch::slipVector(fsx, fsy, fsz, stx, sty, stz, slx, sly, slz, fn * tanF, kt);
+    sx[m] = fsx;
+    sy[m] = fsy;
+    sz[m] = fsz;
+    fx[m] = fn * nx + fsx;
+    fy[m] = fn * ny + fsy;
+    fz[m] = fn * nz + fsz;
+    const double qx = fsy * nz - fsz * ny, qy = fsz * nx - fsx * nz, qz = fsx * ny - fsy * nx;
+    tix[m] = ai * qx;
+    tiy[m] = ai * qy;
+    tiz[m] = ai * qz;
+    tjx[m] = aj * qx;
+    tjy[m] = aj * qy;
+    tjz[m] = aj * qz;
+
+    if constexpr (Rolling || Twisting) {
+      const double wrx = wjx[m] - wix[m], wry = wjy[m] - wiy[m], wrz = wjz[m] - wiz[m];
+      const double rmin = rj[m] < ri[m] ? rj[m] : ri[m];  // std::min(ri, rj)
+      const double capArm = fn * rmin;
+      if constexpr (Rolling) {
+        const double kr = alphaR * kt * ri[m] * rj[m];
+        double stx2 = mx[m], sty2 = my[m], stz2 = mz[m];
+        batch::rotateIntoPlane(stx2, sty2, stz2, nx, ny, nz);
+        const double wn = wrx * nx + wry * ny + wrz * nz;
+        const double rox = (wrx - wn * nx) * dt, roy = (wry - wn * ny) * dt, roz = (wrz - wn * nz) * dt;
+        double mrx = stx2 - kr * rox, mry = sty2 - kr * roy, mrz = stz2 - kr * roz;
+        rollingLoss[m] = batch::slipVector(mrx, mry, mrz, stx2, sty2, stz2, rox, roy, roz, etaR * capArm, kr);
+        mx[m] = mrx;
+        my[m] = mry;
+        mz[m] = mrz;
+      }
+      if constexpr (Twisting) {
+        const double ktw = alphaTw * kt * ri[m] * rj[m];
+        const double twist = (wrx * nx + wry * ny + wrz * nz) * dt;
+        const double before = mt[m];
+        double t = before - ktw * twist;
+        const double cap = etaTw * capArm;
+        const bool slips = !(std::abs(t) <= cap);
+        t = slips ? std::copysign(cap, t) : t;
+        twistingLoss[m] = slips ? -0.5 * (before + t) * twist - (cap * cap - before * before) / (2 * ktw) : 0.0;
+        mt[m] = t;
+        twx[m] = t * nx;
+        twy[m] = t * ny;
+        twz[m] = t * nz;
+      }
+    }
+  }
+}
+
+}  // namespace sgf
