@@ -20,12 +20,11 @@ namespace sgf {
 struct ContactBatch {
   static constexpr int kSize = 64;
   // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², radii, particle springs, velocities,
-  // angular velocities, L·l, and the stored shear force and rolling and twisting moments.
+  // angular velocities, and the stored shear force and rolling and twisting moments.
   double bx[kSize], by[kSize], bz[kSize], d2[kSize];
   double ri[kSize], rj[kSize], ki[kSize], kj[kSize];
   double vix[kSize], viy[kSize], viz[kSize], vjx[kSize], vjy[kSize], vjz[kSize];
   double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
-  double lbx[kSize], lby[kSize], lbz[kSize];
   double sx[kSize], sy[kSize], sz[kSize];     // shear force in, then out
   double mx[kSize], my[kSize], mz[kSize];     // rolling moment in, then out
   double mt[kSize];                           // twisting moment in, then out
@@ -34,9 +33,10 @@ struct ContactBatch {
   double tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
   double twx[kSize], twy[kSize], twz[kSize];
   double friction[kSize], rollingLoss[kSize], twistingLoss[kSize];
+  double moment[9][kSize];  // f_a·l_b, the pair's term of the stress moment Σ f ⊗ l (row-major a, b)
 
   template <bool Rolling, bool Twisting>
-  void evaluate(int n, const CundallStrackConstants& law, double dt);
+  void evaluate(int n, const CundallStrackConstants& law, double dt, const Mat3& gradient);
 };
 
 namespace batch {
@@ -71,9 +71,12 @@ __attribute__((always_inline)) inline double slipVector(double& tx, double& ty, 
 }  // namespace batch
 
 template <bool Rolling, bool Twisting>
-__attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const CundallStrackConstants& law, double dt) {
+__attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const CundallStrackConstants& law, double dt, const Mat3& gradient) {
   const double sf = law.stiffnessFactor, ups = law.shearRatio, tanF = law.tanFriction;
   const double alphaR = law.alphaR, etaR = law.etaR, alphaTw = law.alphaTw, etaTw = law.etaTw;
+  double g[9];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) g[3 * a + b] = gradient(a, b);
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
 #endif
@@ -88,9 +91,13 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
 
     // Relative velocity of j's material point against i's at the contact point.
     const double ax = aj * wjx[m] + ai * wix[m], ay = aj * wjy[m] + ai * wiy[m], az = aj * wjz[m] + ai * wiz[m];
-    const double vcx = vjx[m] - vix[m] + lbx[m] - (ay * nz - az * ny);
-    const double vcy = vjy[m] - viy[m] + lby[m] - (az * nx - ax * nz);
-    const double vcz = vjz[m] - viz[m] + lbz[m] - (ax * ny - ay * nx);
+    // L·l, the flow's share, summed as Eigen's matrix-vector product sums it.
+    const double lbx = g[0] * bx[m] + g[1] * by[m] + g[2] * bz[m];
+    const double lby = g[3] * bx[m] + g[4] * by[m] + g[5] * bz[m];
+    const double lbz = g[6] * bx[m] + g[7] * by[m] + g[8] * bz[m];
+    const double vcx = vjx[m] - vix[m] + lbx - (ay * nz - az * ny);
+    const double vcy = vjy[m] - viy[m] + lby - (az * nx - ax * nz);
+    const double vcz = vjz[m] - viz[m] + lbz - (ax * ny - ay * nx);
     const double vn = vcx * nx + vcy * ny + vcz * nz;
     const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
     const double kt = ups * kn;
@@ -106,6 +113,9 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     fx[m] = fn * nx + fsx;
     fy[m] = fn * ny + fsy;
     fz[m] = fn * nz + fsz;
+    moment[0][m] = fx[m] * bx[m]; moment[1][m] = fx[m] * by[m]; moment[2][m] = fx[m] * bz[m];
+    moment[3][m] = fy[m] * bx[m]; moment[4][m] = fy[m] * by[m]; moment[5][m] = fy[m] * bz[m];
+    moment[6][m] = fz[m] * bx[m]; moment[7][m] = fz[m] * by[m]; moment[8][m] = fz[m] * bz[m];
     const double qx = fsy * nz - fsz * ny, qy = fsz * nx - fsx * nz, qz = fsx * ny - fsy * nx;
     tix[m] = ai * qx;
     tiy[m] = ai * qy;

@@ -489,26 +489,30 @@ namespace {
 #else
 #define SGF_BATCH_CLONES
 #endif
-SGF_BATCH_CLONES void evaluateRolling(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
-  b.evaluate<true, false>(n, law, dt);
+SGF_BATCH_CLONES void evaluateRolling(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
+                                      const Mat3& l) {
+  b.evaluate<true, false>(n, law, dt, l);
 }
-SGF_BATCH_CLONES void evaluateRollingTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
-  b.evaluate<true, true>(n, law, dt);
+SGF_BATCH_CLONES void evaluateRollingTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
+                                              const Mat3& l) {
+  b.evaluate<true, true>(n, law, dt, l);
 }
-SGF_BATCH_CLONES void evaluateTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
-  b.evaluate<false, true>(n, law, dt);
+SGF_BATCH_CLONES void evaluateTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
+                                       const Mat3& l) {
+  b.evaluate<false, true>(n, law, dt, l);
 }
-SGF_BATCH_CLONES void evaluateSliding(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
-  b.evaluate<false, false>(n, law, dt);
+SGF_BATCH_CLONES void evaluateSliding(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
+                                      const Mat3& l) {
+  b.evaluate<false, false>(n, law, dt, l);
 }
 #undef SGF_BATCH_CLONES
 
 template <bool Rolling, bool Twisting>
-void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
-  if constexpr (Rolling && Twisting) evaluateRollingTwisting(b, n, law, dt);
-  else if constexpr (Rolling) evaluateRolling(b, n, law, dt);
-  else if constexpr (Twisting) evaluateTwisting(b, n, law, dt);
-  else evaluateSliding(b, n, law, dt);
+void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, double dt, const Mat3& l) {
+  if constexpr (Rolling && Twisting) evaluateRollingTwisting(b, n, law, dt, l);
+  else if constexpr (Rolling) evaluateRolling(b, n, law, dt, l);
+  else if constexpr (Twisting) evaluateTwisting(b, n, law, dt, l);
+  else evaluateSliding(b, n, law, dt, l);
 }
 }  // namespace
 
@@ -543,7 +547,6 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   ContactBatch batch;  // on the stack: one per thread of a partitioned scene
   constexpr int kSize = ContactBatch::kSize;
   std::int32_t slotOf[kSize], rowOf[kSize];
-  Vec3 branchOf[kSize];
   Vec3* fjOf[kSize];
   Vec3* tjOf[kSize];
 
@@ -556,7 +559,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
 
   const auto flush = [&](int n) {
-    evaluateBatch<Rolling, Twisting>(batch, n, law, dt);
+    evaluateBatch<Rolling, Twisting>(batch, n, law, dt, l);
     for (int m = 0; m < n; ++m) {
       const auto i = static_cast<std::size_t>(rowOf[m]);
       for (; open < i; ++open) {
@@ -587,7 +590,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         ti -= mt;
         *tjOf[m] += mt;
       }
-      moment.noalias() += f * branchOf[m].transpose();
+      for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.moment[e][m];
     }
   };
 
@@ -624,10 +627,8 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       }
       active[c] = 1;
       ++contacts;
-      const Vec3 lb = l * branch;
       slotOf[n] = c;
       rowOf[n] = static_cast<std::int32_t>(i);
-      branchOf[n] = branch;
       fjOf[n] = fj;
       tjOf[n] = tj;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;
@@ -636,7 +637,6 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       batch.vjx[n] = v[j][0]; batch.vjy[n] = v[j][1]; batch.vjz[n] = v[j][2];
       batch.wix[n] = wi[0]; batch.wiy[n] = wi[1]; batch.wiz[n] = wi[2];
       batch.wjx[n] = w[j][0]; batch.wjy[n] = w[j][1]; batch.wjz[n] = w[j][2];
-      batch.lbx[n] = lb[0]; batch.lby[n] = lb[1]; batch.lbz[n] = lb[2];
       batch.sx[n] = shear[c][0]; batch.sy[n] = shear[c][1]; batch.sz[n] = shear[c][2];
       if constexpr (Rolling) {
         batch.mx[n] = rolling[c][0]; batch.my[n] = rolling[c][1]; batch.mz[n] = rolling[c][2];

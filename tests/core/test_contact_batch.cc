@@ -13,17 +13,18 @@ namespace sgf {
 namespace {
 
 struct PairInput {
-  Vec3 branch, vi, vj, wi, wj, shear, rolling, lb;
+  Vec3 branch, vi, vj, wi, wj, shear, rolling;
   double ri, rj, ki, kj, twisting;
 };
 
 struct PairOutput {
   Vec3 f, ti, tj, shear, rolling, twist;
+  Mat3 moment = Mat3::Zero();
   double twisting = 0, friction = 0, rollingLoss = 0, twistingLoss = 0;
 };
 
 // The one-pair law as the engine's pair loop evaluated it before the batch (Eigen and CundallStrack.h).
-PairOutput reference(const PairInput& in, const CundallStrackConstants& law, double dt) {
+PairOutput reference(const PairInput& in, const CundallStrackConstants& law, double dt, const Mat3& l) {
   PairOutput out;
   const double d2 = in.branch.squaredNorm();
   const double dist = std::sqrt(d2);
@@ -32,7 +33,7 @@ PairOutput reference(const PairInput& in, const CundallStrackConstants& law, dou
   const double kn = law.normalStiffness(in.ki, in.kj);
   const double fn = kn * overlap;
   const double ai = in.ri - 0.5 * overlap, aj = in.rj - 0.5 * overlap;
-  const Vec3 vc = in.vj - in.vi + in.lb - (aj * in.wj + ai * in.wi).cross(nrm);
+  const Vec3 vc = in.vj - in.vi + l * in.branch - (aj * in.wj + ai * in.wi).cross(nrm);
   const Vec3 vt = vc - vc.dot(nrm) * nrm;
   const double kt = law.shearRatio * kn;
   Vec3 stored = in.shear;
@@ -42,6 +43,7 @@ PairOutput reference(const PairInput& in, const CundallStrackConstants& law, dou
   out.friction = slipVector(fs, stored, slide, fn * law.tanFriction, kt);
   out.shear = fs;
   out.f = fn * nrm + fs;
+  out.moment.noalias() += out.f * in.branch.transpose();
   const Vec3 tq = fs.cross(nrm);
   out.ti = ai * tq;
   out.tj = aj * tq;
@@ -70,7 +72,6 @@ void load(ContactBatch& b, int m, const PairInput& in) {
   b.vjx[m] = in.vj[0]; b.vjy[m] = in.vj[1]; b.vjz[m] = in.vj[2];
   b.wix[m] = in.wi[0]; b.wiy[m] = in.wi[1]; b.wiz[m] = in.wi[2];
   b.wjx[m] = in.wj[0]; b.wjy[m] = in.wj[1]; b.wjz[m] = in.wj[2];
-  b.lbx[m] = in.lb[0]; b.lby[m] = in.lb[1]; b.lbz[m] = in.lb[2];
   b.sx[m] = in.shear[0]; b.sy[m] = in.shear[1]; b.sz[m] = in.shear[2];
   b.mx[m] = in.rolling[0]; b.my[m] = in.rolling[1]; b.mz[m] = in.rolling[2];
   b.mt[m] = in.twisting;
@@ -99,7 +100,6 @@ std::vector<PairInput> randomPairs(int n, unsigned seed) {
     p.vj = vec(1e-6);
     p.wi = vec(1e-2);
     p.wj = vec(1e-2);
-    p.lb = vec(1e-8);
     p.shear = vec(fn * 0.4 * (m % 3));         // none, within the cap (mostly), beyond it
     p.rolling = vec(fn * 1e-4 * 0.3 * (m % 4));
     p.twisting = u(rng) * fn * 1e-5 * (m % 5);
@@ -120,18 +120,23 @@ ContactParams testLaw() {
   return law;
 }
 
-using Evaluate = void (*)(ContactBatch&, int, const CundallStrackConstants&, double);
+using Evaluate = void (*)(ContactBatch&, int, const CundallStrackConstants&, double, const Mat3&);
 
-void baseline(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) { b.evaluate<true, true>(n, law, dt); }
+void baseline(ContactBatch& b, int n, const CundallStrackConstants& law, double dt, const Mat3& l) {
+  b.evaluate<true, true>(n, law, dt, l);
+}
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target("avx2"))) void avx2(ContactBatch& b, int n, const CundallStrackConstants& law, double dt) {
-  b.evaluate<true, true>(n, law, dt);
+__attribute__((target("avx2"))) void avx2(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
+                                          const Mat3& l) {
+  b.evaluate<true, true>(n, law, dt, l);
 }
 #endif
 
 void expectBitIdentical(Evaluate evaluate) {
   const CundallStrackConstants law(testLaw());
   const double dt = 4e-3;
+  Mat3 l;  // a constant-volume triaxial rate with a little shear
+  l << 0.6e-3, 0.1e-3, 0, 0, 0.6e-3, -0.2e-3, 0.05e-3, 0, -1.2e-3;
   const std::vector<PairInput> pairs = randomPairs(1000, 17);
   int slid = 0, rolled = 0, twisted = 0, fresh = 0;
   for (std::size_t start = 0, batch = 0; start < pairs.size(); ++batch) {
@@ -139,9 +144,9 @@ void expectBitIdentical(Evaluate evaluate) {
     const int n = static_cast<int>(std::min<std::size_t>(ContactBatch::kSize - batch % 5, pairs.size() - start));
     ContactBatch b;
     for (int m = 0; m < n; ++m) load(b, m, pairs[start + m]);
-    evaluate(b, n, law, dt);
+    evaluate(b, n, law, dt, l);
     for (int m = 0; m < n; ++m) {
-      const PairOutput r = reference(pairs[start + m], law, dt);
+      const PairOutput r = reference(pairs[start + m], law, dt, l);
       SCOPED_TRACE("pair " + std::to_string(start + m));
       EXPECT_TRUE(same(r.f, b.fx[m], b.fy[m], b.fz[m]));
       EXPECT_TRUE(same(r.ti, b.tix[m], b.tiy[m], b.tiz[m]));
@@ -153,6 +158,7 @@ void expectBitIdentical(Evaluate evaluate) {
       EXPECT_TRUE(same(r.friction, b.friction[m]));
       EXPECT_TRUE(same(r.rollingLoss, b.rollingLoss[m]));
       EXPECT_TRUE(same(r.twistingLoss, b.twistingLoss[m]));
+      for (int e = 0; e < 9; ++e) EXPECT_TRUE(same(r.moment(e / 3, e % 3), b.moment[e][m]));
       slid += r.friction != 0;
       rolled += r.rollingLoss != 0;
       twisted += r.twistingLoss != 0;
