@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "DegradationFit.h"
 #include "Error.h"
@@ -23,7 +24,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct PointData {
-  std::vector<double> nu, csr, theta, wall;
+  std::vector<double> nu, csr, theta, wall, cost;
+  std::vector<double> nuOf, csrOf, thetaOf;  // per sample (seed index), NaN where there is none
   std::vector<std::vector<double>> delta;
   int tests = 0, liquefied = 0, censored = 0, failed = 0;
 };
@@ -59,6 +61,20 @@ std::pair<double, double> welch(const std::vector<double>& a, const std::vector<
   return {d - t * se, d + t * se};
 }
 
+// The paired 95 % t interval of mean(a_s − b_s) over the samples s where both are finite, relative to
+// `scale`; the count of such pairs in `pairs`.
+std::pair<double, double> paired(const std::vector<double>& a, const std::vector<double>& b, double scale, int& pairs) {
+  std::vector<double> d;
+  for (std::size_t s = 0; s < a.size() && s < b.size(); ++s)
+    if (std::isfinite(a[s]) && std::isfinite(b[s])) d.push_back(a[s] - b[s]);
+  pairs = static_cast<int>(d.size());
+  if (d.size() < 2) return {kNaN, kNaN};
+  const Summary sd = summarize(d);
+  const double half = gsl_cdf_tdist_Pinv(0.975, static_cast<double>(d.size() - 1)) * sd.sd /
+                      std::sqrt(static_cast<double>(d.size()));
+  return {(sd.mean - half) / scale, (sd.mean + half) / scale};
+}
+
 std::string num(double x, int digits = 3) {
   if (!std::isfinite(x)) return "–";
   char buf[32];
@@ -67,6 +83,8 @@ std::string num(double x, int digits = 3) {
 }
 
 std::string pct(double x) { return std::isfinite(x) ? num(100 * x, 2) + " %" : "–"; }
+
+std::string range(const std::string& lo, const std::string& hi) { return lo == "–" || hi == "–" ? "–" : lo + " – " + hi; }
 
 }  // namespace
 
@@ -80,7 +98,11 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
   ConvergenceAnalysis a;
   a.csa = spec.test.csa;
   // Everything per (point, CSA).
-  std::vector<std::vector<PointData>> data(P, std::vector<PointData>(C));
+  PointData empty;
+  empty.nuOf.assign(S, kNaN);
+  empty.csrOf.assign(S, kNaN);
+  empty.thetaOf.assign(S, kNaN);
+  std::vector<std::vector<PointData>> data(P, std::vector<PointData>(C, empty));
   for (std::size_t i = 0; i < P; ++i)
     for (std::size_t s = 0; s < S; ++s) {
       const std::size_t t = i * S + s;
@@ -88,6 +110,7 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
       for (std::size_t k = 0; k < C; ++k) {
         PointData& d = data[i][k];
         d.wall.push_back(wall[t]);
+        d.cost.push_back(static_cast<double>(rows[t].particles) * static_cast<double>(rows[t].steps));
         ++d.tests;
         if (k >= rows[t].tests.size()) {
           ++d.failed;
@@ -100,6 +123,7 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
           continue;
         }
         d.csr.push_back(rec.result.csr);
+        d.csrOf[s] = rec.result.csr;
         if (o == TestOutcome::Censored) {
           ++d.censored;
           continue;
@@ -108,10 +132,14 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
         const double nu = spec.test.nuCriterion == NuCriterion::PressureRatio ? rec.result.byPressure.cycles
                                                                                : rec.result.byDegradation.cycles;
         d.nu.push_back(nu);
+        d.nuOf[s] = nu;
         d.delta.push_back(rec.result.delta);
         if (rec.result.delta.size() >= 3) {
           const ThetaFit f = fitTheta(rec.result.delta, nu, spec.test.deltaF);
-          if (f.identifiable) d.theta.push_back(f.theta);
+          if (f.identifiable) {
+            d.theta.push_back(f.theta);
+            d.thetaOf[s] = f.theta;
+          }
         }
       }
     }
@@ -141,6 +169,7 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
         r.censored = d.censored;
         r.failed = d.failed;
         r.wallSeconds = mean(d.wall);
+        r.particleSteps = mean(d.cost);
         const Interval ci = meanConfidenceInterval(d.nu);
         r.nuMean = mean(d.nu);
         r.nuLo = ci.lo;
@@ -150,14 +179,23 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
         const auto [lo, hi] = welch(d.nu, ref.nu);
         r.nuBiasLo = lo / refMean;
         r.nuBiasHi = hi / refMean;
+        std::tie(r.nuPairedLo, r.nuPairedHi) = paired(d.nuOf, ref.nuOf, refMean, r.pairs);
         r.insideReferenceInterval = r.nuMean >= refCi.lo && r.nuMean <= refCi.hi;
         if (d.censored > 0 || ref.censored > 0) {
           // Censored tests are the long ones: a mean without them is biased low, so no bias is claimed.
-          r.nuBias = r.nuBiasLo = r.nuBiasHi = kNaN;
+          r.nuBias = r.nuBiasLo = r.nuBiasHi = r.nuPairedLo = r.nuPairedHi = kNaN;
           r.insideReferenceInterval = false;
         }
         r.csrBias = (mean(d.csr) - mean(ref.csr)) / mean(ref.csr);
         r.thetaBias = (mean(d.theta) - mean(ref.theta)) / mean(ref.theta);
+        int ignored = 0;
+        std::tie(r.csrPairedLo, r.csrPairedHi) = paired(d.csrOf, ref.csrOf, mean(ref.csr), ignored);
+        std::tie(r.thetaPairedLo, r.thetaPairedHi) = paired(d.thetaOf, ref.thetaOf, mean(ref.theta), ignored);
+        const Summary refSummary = summarize(ref.nu);
+        const double refSe = refSummary.n > 1 ? refSummary.sd / std::sqrt(static_cast<double>(refSummary.n)) / refMean : kNaN;
+        r.tolerance = std::isfinite(refSe) ? std::max(0.05, refSe) : 0.05;
+        r.acceptable = std::abs(r.nuBias) <= r.tolerance && std::abs(r.csrBias) <= r.tolerance &&
+                       std::abs(r.thetaBias) <= r.tolerance;  // false for a NaN bias
         const std::vector<double> curve = meanCurve(d.delta);
         const std::size_t n = std::min(curve.size(), refCurve.size());
         double sq = 0;
@@ -212,17 +250,22 @@ ResultTable convergenceTable(const ConvergenceAnalysis& a) {
   for (auto [c, u] : std::vector<std::pair<const char*, const char*>>{
            {"setting", "-"}, {"value", "-"}, {"csa_percent", "%"}, {"reference", "-"}, {"own", "-"},
            {"tests", "-"}, {"liquefied", "-"}, {"censored", "-"}, {"failed", "-"}, {"wall_s", "s"},
-           {"nu_mean", "cycles"}, {"nu_ci_lo", "cycles"}, {"nu_ci_hi", "cycles"}, {"nu_bias", "-"},
-           {"nu_bias_lo", "-"}, {"nu_bias_hi", "-"}, {"inside_reference_ci", "-"}, {"csr_bias", "-"},
-           {"theta_bias", "-"}, {"delta_rms", "-"}, {"pareto", "-"}})
+           {"particle_steps", "-"}, {"nu_mean", "cycles"}, {"nu_ci_lo", "cycles"}, {"nu_ci_hi", "cycles"},
+           {"nu_bias", "-"}, {"nu_bias_lo", "-"}, {"nu_bias_hi", "-"}, {"pairs", "-"}, {"nu_bias_paired_lo", "-"},
+           {"nu_bias_paired_hi", "-"}, {"inside_reference_ci", "-"}, {"csr_bias", "-"}, {"csr_bias_paired_lo", "-"},
+           {"csr_bias_paired_hi", "-"}, {"theta_bias", "-"}, {"theta_bias_paired_lo", "-"},
+           {"theta_bias_paired_hi", "-"}, {"delta_rms", "-"}, {"tolerance", "-"}, {"acceptable", "-"},
+           {"pareto", "-"}})
     t.addColumn(c, u);
   for (const ConvergenceRow& r : a.rows) {
     const auto index = std::find(kConvergenceSettingNames.begin(), kConvergenceSettingNames.end(), r.setting) -
                        kConvergenceSettingNames.begin();
     t.rows.push_back({double(index), r.value, 100 * r.csa, double(r.reference), double(r.own), double(r.tests),
-                      double(r.liquefied), double(r.censored), double(r.failed), r.wallSeconds, r.nuMean, r.nuLo,
-                      r.nuHi, r.nuBias, r.nuBiasLo, r.nuBiasHi, double(r.insideReferenceInterval), r.csrBias,
-                      r.thetaBias, r.deltaRms, double(r.pareto)});
+                      double(r.liquefied), double(r.censored), double(r.failed), r.wallSeconds, r.particleSteps,
+                      r.nuMean, r.nuLo, r.nuHi, r.nuBias, r.nuBiasLo, r.nuBiasHi, double(r.pairs), r.nuPairedLo,
+                      r.nuPairedHi, double(r.insideReferenceInterval), r.csrBias, r.csrPairedLo, r.csrPairedHi,
+                      r.thetaBias, r.thetaPairedLo, r.thetaPairedHi, r.deltaRms, r.tolerance, double(r.acceptable),
+                      double(r.pareto)});
   }
   return t;
 }
@@ -231,18 +274,20 @@ std::string convergenceReportText(const ConvergenceAnalysis& a) {
   std::ostringstream o;
   for (std::size_t k = 0; k < a.csa.size(); ++k) {
     o << "Error against run time at CSA " << num(100 * a.csa[k]) << " % (bias of mean N_U against the ladder's most "
-      << "accurate setting; 95 % Welch interval; * Pareto front, R reference, = the campaign's own)\n";
-    o << "  setting                  value      wall [s]  liq/cens/fail  N_U mean  95 % CI        bias     interval            "
-         "CSR bias  θ bias   δ rms\n";
+      << "accurate setting, with its paired 95 % interval over the common samples; ok: N_U, CSR and θ biases within "
+      << "the tolerance; * Pareto front, R reference, = the campaign's own)\n";
+    o << "  setting                  value      wall [s]  Gps   liq/cens/fail  N_U mean  95 % CI        bias     paired interval     "
+         "CSR bias  θ bias   δ rms  ok\n";
     for (const ConvergenceRow& r : a.rows) {
       if (r.csa != a.csa[k]) continue;
-      char line[320];
-      std::snprintf(line, sizeof line, "  %-23s  %-9s  %-8s  %-13s  %-8s  %-13s  %-7s  %-18s  %-8s  %-7s  %s %s%s%s\n",
-                    r.setting.c_str(), num(r.value).c_str(), num(r.wallSeconds).c_str(),
+      char line[360];
+      std::snprintf(line, sizeof line, "  %-23s  %-9s  %-8s  %-4s  %-13s  %-8s  %-13s  %-7s  %-18s  %-8s  %-7s  %-5s  %-3s %s%s%s\n",
+                    r.setting.c_str(), num(r.value).c_str(), num(r.wallSeconds).c_str(), num(1e-9 * r.particleSteps, 2).c_str(),
                     (std::to_string(r.liquefied) + "/" + std::to_string(r.censored) + "/" + std::to_string(r.failed)).c_str(),
-                    num(r.nuMean).c_str(), (num(r.nuLo) + "–" + num(r.nuHi)).c_str(), pct(r.nuBias).c_str(),
-                    (pct(r.nuBiasLo) + " – " + pct(r.nuBiasHi)).c_str(), pct(r.csrBias).c_str(), pct(r.thetaBias).c_str(),
-                    num(r.deltaRms, 2).c_str(), r.pareto ? "*" : "", r.reference ? "R" : "", r.own ? "=" : "");
+                    num(r.nuMean).c_str(), range(num(r.nuLo), num(r.nuHi)).c_str(), pct(r.nuBias).c_str(),
+                    range(pct(r.nuPairedLo), pct(r.nuPairedHi)).c_str(), pct(r.csrBias).c_str(), pct(r.thetaBias).c_str(),
+                    num(r.deltaRms, 2).c_str(), r.reference ? "" : (r.acceptable ? "yes" : "no"), r.pareto ? "*" : "",
+                    r.reference ? "R" : "", r.own ? "=" : "");
       o << line;
     }
     const MonteCarloError& m = a.monteCarlo[k];
@@ -251,7 +296,7 @@ std::string convergenceReportText(const ConvergenceAnalysis& a) {
     for (std::size_t i = 0; i < m.realizations.size(); ++i)
       if (m.realizations[i] == 2 || m.realizations[i] == 4 || i + 1 == m.realizations.size())
         o << " " << pct(m.relative[i]) << " at n = " << m.realizations[i];
-    o << "; bootstrap 95 % interval of the mean " << num(m.bootstrapLo) << "–" << num(m.bootstrapHi)
+    o << "; bootstrap 95 % interval of the mean " << range(num(m.bootstrapLo), num(m.bootstrapHi))
       << "; a 5 % standard error needs about " << num(std::ceil(m.realizationsFor5Percent), 3) << " realizations\n\n";
   }
   return o.str();

@@ -208,6 +208,15 @@ TEST(Points, ConvergenceLaddersOneAtATimeOnCommonSamples) {
     EXPECT_EQ(r.liquefied, 4) << r.setting << " " << r.value;
     EXPECT_EQ(r.nuBias, 0) << r.setting << " " << r.value;
     EXPECT_TRUE(r.insideReferenceInterval);
+    // Sample by sample the differences are all 0, so the paired interval is [0, 0] over 4 pairs.
+    EXPECT_EQ(r.pairs, 4);
+    EXPECT_EQ(r.nuPairedLo, 0);
+    EXPECT_EQ(r.nuPairedHi, 0);
+    EXPECT_EQ(r.tolerance, 0.05);
+    if (!r.reference) {
+      EXPECT_TRUE(r.acceptable) << r.setting << " " << r.value;
+    }
+    EXPECT_GT(r.particleSteps, 0);
   }
   ASSERT_EQ(a.monteCarlo.size(), 1u);
   EXPECT_EQ(a.monteCarlo[0].realizations, (std::vector<int>{2, 3, 4}));
