@@ -443,11 +443,15 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
     t.csa = {0.001, 0.002, 0.004};
   }
   t.frequency = m.number("frequency_Hz", 0.0083, Range::positive(1e6, "Hz"));
-  t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", 0, {"none", "frequency", "density"}));
+  // The default loading (issue 17's error study): each CSA time-scaled on its own to I = 1e-3, within
+  // 2.2 % of the paper's time scale on N_U, CSR and θ at a quarter of its cost. A campaign that names
+  // its frequency and no scaling runs at that frequency, as written.
+  const int scalingDefault = m.has("frequency_Hz") ? 0 : 1;
+  t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", scalingDefault, {"none", "frequency", "density"}));
   t.targetInertialNumber = m.number("target_inertial_number", 1e-3, Range::positive(1));
-  t.scaleEachCsa = m.boolean("scale_each_csa", false);
-  if (t.scaleEachCsa && t.timeScaling == TimeScaling::None)
+  if (m.has("scale_each_csa") && m.boolean("scale_each_csa", true) && t.timeScaling == TimeScaling::None)
     m.failAt("scale_each_csa", "has no effect with test.time_scaling: none", "test.time_scaling: frequency or density");
+  t.scaleEachCsa = t.timeScaling != TimeScaling::None && m.boolean("scale_each_csa", true);
   t.maxCycles = m.integer("max_cycles", 200, 1, 100'000, "cycles");
   t.cyclesAfterFirst = m.integer("cycles_after_first", 3, 0, 100'000, "cycles");
   t.deltaF = m.number("delta_f", 0.05, Range{0, 1, true, true, ""});

@@ -138,8 +138,9 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
   plan.maxCycles = static_cast<double>(t.maxCycles);
   plan.typicalCycles = std::min(kTypicalCycles, plan.maxCycles);
   const double perCycle = static_cast<double>(plan.tests) * plan.particles * plan.stepsPerCycle;
-  plan.particleStepsTypical = perCycle * plan.typicalCycles;
-  plan.particleStepsUpper = perCycle * plan.maxCycles;
+  plan.consolidationParticleSteps = static_cast<double>(plan.samples) * plan.particles * kConsolidationSteps;
+  plan.particleStepsTypical = perCycle * plan.typicalCycles + plan.consolidationParticleSteps;
+  plan.particleStepsUpper = perCycle * plan.maxCycles + plan.consolidationParticleSteps;
   plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
   plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
 
@@ -302,8 +303,8 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
     << " particle-steps, about " << duration(plan.coreSecondsUpper) << " on one core";
   if (ranks > 1) o << ", " << duration(plan.coreSecondsUpper / ranks) << " on " << ranks << " ranks";
   o << "\n";
-  o << "                 (rough: at " << num(kParticleStepsPerCoreSecond) << " particle-steps/s per core, "
-    << "consolidation not included)\n";
+  o << "                 (at " << num(kParticleStepsPerCoreSecond) << " particle-steps/s per core, measured; "
+    << "consolidation included, " << count(kConsolidationSteps) << " steps per sample)\n";
   return o.str();
 }
 
@@ -427,7 +428,8 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
                {"particle_steps_per_core_second", kParticleStepsPerCoreSecond},
                {"core_seconds_typical", plan.coreSecondsTypical},
                {"core_seconds_upper", plan.coreSecondsUpper},
-               {"consolidation_included", false},
+               {"consolidation_included", true},
+               {"consolidation_particle_steps", plan.consolidationParticleSteps},
                {"parts", plan.parts},
                {"threads_per_task", plan.threadsPerTask}};
   return j.dump(2) + "\n";

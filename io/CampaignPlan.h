@@ -2,10 +2,13 @@
 // The expanded plan of a campaign as `sgf-mc check` prints it: how many samples and tests, how their
 // seeds are made, and a rough cost. The farm's task list (issue 7) is built from the same spec.
 //
-// The cost is an order of magnitude, not a promise: Δt from METHOD.md §3 at the smallest possible
-// grain (half the finest sieve), steps per cycle 1/(f·Δt), particle-steps N × steps per cycle ×
-// cycles (a typical 20, and the cycle cap as the upper bound), at a measured 6e6 particle-steps/s per
-// core (`sgf-mc bench dem`). Consolidation is not included.
+// The cost is an estimate, checked against a measured run (issue 17: jobs/examples/paper-fraction-report/):
+// Δt from METHOD.md §3 at the smallest possible grain (half the finest sieve; within 0.1 % of the
+// drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps N × (steps per cycle ×
+// cycles per test × CSAs + the consolidation's steps), at a measured rate per core. "Typical" is 8
+// cycles per test, what the calibrated law ottawa_f65_leap runs on average over CSA 0.1–0.4 % at 100
+// and 200 kPa (N_U plus the cycle of the crossing); Table 1's law runs 5–12× more. The upper bound
+// runs every test to the cycle cap.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -17,7 +20,8 @@
 namespace sgf {
 
 inline constexpr double kParticleStepsPerCoreSecond = 6e6;
-inline constexpr double kTypicalCycles = 20;
+inline constexpr double kTypicalCycles = 8;
+inline constexpr double kConsolidationSteps = 7e4;  // per sample: 51,000–80,000 measured at 3000 and 8000 particles
 
 struct CampaignPlan {
   std::size_t covLevels = 0, realizations = 0, samples = 0, csaCount = 0, tests = 0;
@@ -42,7 +46,8 @@ struct CampaignPlan {
   double timeStep = 0;       // [s] at the largest CSA
   double stepsPerCycle = 0;  // mean over the CSAs (what a test costs per cycle on average)
   double typicalCycles = 0, maxCycles = 0;
-  double particleStepsTypical = 0, particleStepsUpper = 0;
+  double consolidationParticleSteps = 0;  // of every sample together
+  double particleStepsTypical = 0, particleStepsUpper = 0;  // consolidation included
   double coreSecondsTypical = 0, coreSecondsUpper = 0;
 
   int parts = 1;                    // METIS parts of each sample (numerics.particles_per_part)

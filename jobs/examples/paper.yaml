@@ -32,7 +32,8 @@ consolidation:
 
 test:
   csa_percent: [0.1, 0.2, 0.4]
-  frequency_Hz: 0.0083
+  # the default loading: each CSA time-scaled to I = 1e-3 (convergence-report/); `frequency_Hz: 0.0083`
+  # instead gives the paper's own time scale at about 4x the cost
   max_cycles: 200
 
 numerics:

@@ -34,6 +34,7 @@ test:
   # exercise the pipeline; not for numbers worth publishing.
   time_scaling: frequency
   target_inertial_number: 5.0e-3
+  scale_each_csa: false        # one frequency for every CSA, from the largest (the default scales each)
 
 numerics:
   inertial_limit: 1.0e-2

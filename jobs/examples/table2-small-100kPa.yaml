@@ -29,6 +29,7 @@ test:
   max_cycles: 150
   time_scaling: frequency
   target_inertial_number: 5.0e-3
+  scale_each_csa: false        # one frequency for every CSA, from the largest (the default scales each)
 
 numerics:
   density_kg_m3: 1.0e13

@@ -74,7 +74,9 @@ TEST(Campaign, MinimalFileTakesEveryDefault) {
 
   EXPECT_EQ(s.test.csa, (std::vector<double>{0.001, 0.002, 0.004}));
   EXPECT_DOUBLE_EQ(s.test.frequency, 0.0083);
-  EXPECT_EQ(s.test.timeScaling, TimeScaling::None);
+  EXPECT_EQ(s.test.timeScaling, TimeScaling::Frequency);  // each CSA to I = 1e-3 (issue 17)
+  EXPECT_TRUE(s.test.scaleEachCsa);
+  EXPECT_DOUBLE_EQ(s.test.targetInertialNumber, 1e-3);
   EXPECT_EQ(s.test.maxCycles, 200);
   EXPECT_EQ(s.test.cyclesAfterFirst, 3);
   EXPECT_DOUBLE_EQ(s.test.deltaF, 0.05);
@@ -89,6 +91,19 @@ TEST(Campaign, MinimalFileTakesEveryDefault) {
   EXPECT_DOUBLE_EQ(s.checkpoint.interval, 600);
   EXPECT_EQ(s.samples(), 10u);
   EXPECT_EQ(s.tests(), 30u);
+}
+
+TEST(Campaign, AnExplicitFrequencyRunsAsWrittenAndScalingIsPerCsaByDefault) {
+  TempDir dir;
+  const CampaignSpec paper = load(dir, "schema: 1\ntest: {frequency_Hz: 0.0083}\n");
+  EXPECT_EQ(paper.test.timeScaling, TimeScaling::None);
+  EXPECT_FALSE(paper.test.scaleEachCsa);
+  EXPECT_DOUBLE_EQ(paper.test.frequency, 0.0083);
+  const CampaignSpec shared = load(dir, "schema: 1\ntest: {time_scaling: frequency, scale_each_csa: false}\n");
+  EXPECT_EQ(shared.test.timeScaling, TimeScaling::Frequency);
+  EXPECT_FALSE(shared.test.scaleEachCsa);
+  const CampaignSpec none = load(dir, "schema: 1\ntest: {time_scaling: none}\n");
+  EXPECT_FALSE(none.test.scaleEachCsa);
 }
 
 TEST(Campaign, DefaultsEqualTheEngineDefaults) {
@@ -293,23 +308,25 @@ TEST(Campaign, ExamplesLoad) {
 TEST(CampaignPlan, CostMatchesMethodTable) {
   // METHOD.md §2: σ0 = 100 kPa, ρ = 1e13, r_min = 0.04 mm, c = 0.5, f = 0.0083 Hz.
   TempDir dir;
-  const CampaignSpec pressure = load(dir, "schema: 1\n");
+  const std::string paper = "test: {frequency_Hz: 0.0083}\n";  // the paper's own time scale
+  const CampaignSpec pressure = load(dir, "schema: 1\n" + paper);
   const CampaignPlan p = planCampaign(pressure);
   EXPECT_NEAR(p.minRadius, 0.04015e-3, 1e-9);
   EXPECT_NEAR(p.timeStep, 7.1e-3, 0.1e-3);
   EXPECT_NEAR(p.stepsPerCycle, 17000, 300);
 
-  const CampaignSpec at200 = load(dir, "schema: 1\nconsolidation: {sigma0_kPa: 200}\n");
+  const CampaignSpec at200 = load(dir, "schema: 1\nconsolidation: {sigma0_kPa: 200}\n" + paper);
   EXPECT_NEAR(planCampaign(at200).stepsPerCycle, 24000, 400);
 
-  const CampaignSpec young = load(dir, "schema: 1\ncontact: {law: young, young_modulus_MPa: 200}\n");
+  const CampaignSpec young = load(dir, "schema: 1\ncontact: {law: young, young_modulus_MPa: 200}\n" + paper);
   const CampaignPlan y = planCampaign(young);
   EXPECT_NEAR(y.timeStep, 4.5e-3, 0.05e-3);
   EXPECT_NEAR(y.stepsPerCycle, 27000, 400);
 
   EXPECT_EQ(p.tests, 30u);
-  EXPECT_DOUBLE_EQ(p.typicalCycles, 20);
-  EXPECT_DOUBLE_EQ(p.particleStepsUpper, 30 * 3000 * p.stepsPerCycle * 200);
+  EXPECT_DOUBLE_EQ(p.typicalCycles, 8);
+  EXPECT_DOUBLE_EQ(p.consolidationParticleSteps, 10 * 3000 * kConsolidationSteps);
+  EXPECT_DOUBLE_EQ(p.particleStepsUpper, 30 * 3000 * p.stepsPerCycle * 200 + p.consolidationParticleSteps);
   EXPECT_DOUBLE_EQ(p.coreSecondsTypical, p.particleStepsTypical / 6e6);
   EXPECT_NEAR(p.d50, 0.199e-3, 0.002e-3);
   ASSERT_EQ(p.exampleSeeds.size(), 3u);
@@ -319,13 +336,15 @@ TEST(CampaignPlan, CostMatchesMethodTable) {
 
 TEST(CampaignPlan, TimeScalingHitsTheTargetAtTheLargestCsa) {
   TempDir dir;
-  const CampaignSpec f = load(dir, "schema: 1\ntest: {time_scaling: frequency, target_inertial_number: 5.0e-4}\n");
+  const CampaignSpec f =
+      load(dir, "schema: 1\ntest: {time_scaling: frequency, target_inertial_number: 5.0e-4, scale_each_csa: false}\n");
   const CampaignPlan pf = planCampaign(f);
   EXPECT_NEAR(pf.peakInertialNumber.back(), 5e-4, 1e-12);
   EXPECT_NEAR(pf.peakInertialNumber.front(), 5e-4 / 4, 1e-12);
   EXPECT_GT(pf.frequency, 0.0083);
 
-  const CampaignSpec d = load(dir, "schema: 1\ntest: {time_scaling: density, target_inertial_number: 2.0e-4}\n");
+  const CampaignSpec d =
+      load(dir, "schema: 1\ntest: {time_scaling: density, target_inertial_number: 2.0e-4, scale_each_csa: false}\n");
   const CampaignPlan pd = planCampaign(d);
   EXPECT_NEAR(pd.peakInertialNumber.back(), 2e-4, 1e-12);
   EXPECT_DOUBLE_EQ(pd.frequency, 0.0083);
@@ -344,8 +363,9 @@ TEST(CampaignPlan, EachCsaScaledOnItsOwn) {
   EXPECT_NEAR(p.csaStepsPerCycle[0] / p.csaStepsPerCycle[2], 8, 1e-9);
   EXPECT_NEAR(p.stepsPerCycle, (p.csaStepsPerCycle[0] + p.csaStepsPerCycle[1] + p.csaStepsPerCycle[2]) / 3, 1e-9);
   EXPECT_DOUBLE_EQ(p.frequency, p.csaFrequency[0]);  // the largest CSA's
-  // Without it, every CSA shares the largest one's loading.
-  const CampaignSpec one = load(dir, "schema: 1\ntest: {csa_percent: [0.4, 0.1], time_scaling: frequency}\n");
+  // With scale_each_csa: false, every CSA shares the largest one's loading.
+  const CampaignSpec one =
+      load(dir, "schema: 1\ntest: {csa_percent: [0.4, 0.1], time_scaling: frequency, scale_each_csa: false}\n");
   const CampaignPlan q = planCampaign(one);
   EXPECT_DOUBLE_EQ(q.csaFrequency[0], q.csaFrequency[1]);
   EXPECT_NEAR(q.peakInertialNumber[1], 0.25e-3, 1e-15);

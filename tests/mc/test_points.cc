@@ -160,7 +160,7 @@ TEST(Points, GaussNewtonCalibrationNeedsFewEvaluationsAndResumesByReplay) {
 
   test::TempDir again;
   again.write("c.yaml", calibrationText(14, "gauss_newton"));
-  const test::RunResult killed = test::runFake(again.path(), 2, "c.yaml --fake-steps 20", "SGF_TEST_KILL_AFTER_TASKS=4");
+  const test::RunResult killed = test::runFake(again.path(), 2, "c.yaml --fake-steps 20", "SGF_TEST_KILL_AFTER_TASKS=2");
   EXPECT_NE(killed.code, 0);
   const test::RunResult resumed = test::runFake(again.path(), 2, "c.yaml --fake-steps 20");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
@@ -246,8 +246,11 @@ TEST(Points, BadDesignsAreRefusedNamingTheKey) {
          "calibrate: {parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}], targets: [{csa_percent: 0.05, cycles: 97}]}\n",
          "test.max_cycles");
   refuse("schema: 1\nmorris: {parameters: [{name: k_per_m, lo: 1.0e7, hi: 2.0e7}]}\n", "campaign.type: morris");
-  refuse("schema: 1\ncampaign: {type: convergence}\nconvergence: {settings: [{name: target_inertial_number, values: [1, 2]}]}\n",
+  refuse("schema: 1\ncampaign: {type: convergence}\ntest: {time_scaling: none}\n"
+         "convergence: {settings: [{name: target_inertial_number, values: [1.0e-3, 2.0e-3]}]}\n",
          "test.time_scaling");
+  refuse("schema: 1\ncampaign: {type: convergence}\nconvergence: {settings: [{name: target_inertial_number, values: [1, 2]}]}\n",
+         "accepted: a number in (0, 1]");
   refuse("schema: 1\ncampaign: {type: convergence}\nconvergence: {settings: [{name: skin, values: [0.1, 0.2]}]}\n",
          "did you mean 'skin_factor'?");
   refuse("schema: 1\ncampaign: {type: convergence}\nsample: {cell_policy: fixed_cell}\n"
