@@ -1,5 +1,6 @@
 #include "Consolidation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -52,6 +53,7 @@ void settle(Engine& e, const ConsolidationOptions& o) {
 ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated, const ConsolidationOptions& o) {
   ConsolidationResult r;
   const std::uint64_t start = engine.stepCount();
+  r.voidRatioBefore = engine.voidRatio();
   ContactParams law = calibrated;
   law.frictionDeg = o.initialFrictionDeg;
   law.rolling = calibrated.rolling && o.rollingDuringCompression;
@@ -104,6 +106,40 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   }
   r.voidRatio = engine.voidRatio();
   r.pressure = engine.meanStress();
+  r.coordination = engine.coordinationNumber();
+  r.unbalanced = engine.unbalancedForceRatio();
+  r.steps = engine.stepCount() - start;
+  return r;
+}
+
+ConsolidationResult restabilise(Engine& engine, const ContactParams& law, const RestabiliseOptions& o) {
+  ConsolidationResult r;
+  r.asIs = true;
+  const std::uint64_t start = engine.stepCount();
+  engine.setContactParams(law);
+  engine.setVelocityGradient(Mat3::Zero());
+  engine.prepare();
+  r.voidRatioBefore = engine.voidRatio();
+  r.pressureBefore = engine.meanStress();
+  r.coordinationBefore = engine.coordinationNumber();
+  r.frictionAtTargetDeg = law.frictionDeg;
+  r.voidRatioInitial = r.voidRatioBefore;
+  r.settled = false;
+  double p = r.pressureBefore;
+  for (std::uint64_t done = 0; done < o.maxSteps;) {
+    const std::uint64_t n = std::min(o.window, o.maxSteps - done);
+    engine.run(n);
+    done += n;
+    const double now = engine.meanStress();
+    if (n == o.window && std::abs(now - p) <= o.pressureChange * std::abs(now)) {
+      r.settled = true;
+      break;
+    }
+    p = now;
+  }
+  r.voidRatio = engine.voidRatio();
+  r.pressure = engine.meanStress();
+  r.coordination = engine.coordinationNumber();
   r.unbalanced = engine.unbalancedForceRatio();
   r.steps = engine.stepCount() - start;
   return r;

@@ -31,6 +31,12 @@ struct ConsolidationOptions {
 struct ConsolidationResult {
   double voidRatio = 0;             // e the test starts from
   double pressure = 0;              // p the test starts from [Pa]
+  double coordination = 0;          // Z the test starts from [-]
+  // The sample as it came: a generated cloud (made without contacts: p = Z = 0), or an imported packing
+  // with zero contact history (p from the overlaps alone).
+  double voidRatioBefore = 0, pressureBefore = 0, coordinationBefore = 0;
+  bool asIs = false;                // an imported packing kept as it is (restabilise), not consolidated
+  bool settled = true;              // restabilise: p settled before maxSteps
   double frictionAtTargetDeg = 0;   // μ at which e ≤ e0 was reached
   double voidRatioInitial = 0;      // e after step 1, at the initial friction
   double unbalanced = 0;
@@ -43,5 +49,15 @@ struct ConsolidationResult {
 /// Throws ErrorKind::Physical naming e0 and the e reached when e0 is out of reach: denser than the
 /// sample gets at zero friction, or looser than it is after step 1.
 ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated, const ConsolidationOptions& options);
+
+/// An imported packing kept as it is (consolidation.mode: as_is): the positions stay, contact history
+/// starts at zero, the test law is set, and the volume is held (L = 0) while the stress re-stabilises,
+/// until p changes by less than `pressureChange`·|p| over `window` steps, or for `maxSteps` steps.
+struct RestabiliseOptions {
+  std::uint64_t maxSteps = 100'000;
+  double pressureChange = 0.002;    // 0.2 % ...
+  std::uint64_t window = 1000;      // ... per 1000 steps
+};
+ConsolidationResult restabilise(Engine& engine, const ContactParams& law, const RestabiliseOptions& options);
 
 }  // namespace sgf

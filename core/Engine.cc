@@ -752,6 +752,14 @@ double Engine::meanRelativeOverlap() const {
   return contacts ? sum / contacts : 0.0;
 }
 
+double Engine::maxRelativeOverlap() const {
+  double worst = 0;
+  forEachContact([&](std::size_t i, std::size_t j, std::size_t, const Vec3&, double overlap) {
+    worst = std::max(worst, overlap / std::min(p_.radius[i], p_.radius[j]));
+  });
+  return worst;
+}
+
 double Engine::inertialNumber(double strainRate, double diameter, double pressure) const {
   return std::abs(strainRate) * diameter * std::sqrt(settings_.density / pressure);
 }

@@ -111,6 +111,8 @@ public:
   /// contacts. Soft contacts show here first: above about 1 % the void ratio (which ignores overlaps)
   /// no longer describes the packing.
   double meanRelativeOverlap() const;
+  /// The largest overlap relative to the smaller radius, max u_n / min(r_i, r_j) [-]; 0 without contacts.
+  double maxRelativeOverlap() const;
   /// Stress change per unit isotropic strain of one axis, (1/3V)·Σ k_n·|l|² [Pa]: the servo's plant gain.
   double isotropicStiffness() const;
 
