@@ -48,13 +48,15 @@ const yaml::KeyIndex kSchema = {
     {"material", {"file", "name", "psd", "specific_gravity", "e_max", "e_min"}},
     {"sample",
      {"cov", "realizations", "particles", "cell_policy", "cell_size_mm", "drawing", "d_fines_mm",
-      "cloud_solid_fraction", "target_standard_error", "min_realizations"}},
+      "cloud_solid_fraction", "target_standard_error", "min_realizations", "packing", "packing_format",
+      "packing_cell_mm"}},
     {"contact",
      {"file", "law", "k_per_m", "young_modulus_MPa", "combination", "shear_ratio", "friction_deg", "rolling", "alpha_r",
       "eta_r", "twisting", "alpha_tw", "eta_tw"}},
     {"consolidation",
      {"sigma0_kPa", "e0", "initial_friction_deg", "friction_factor", "friction_step_deg", "min_friction_deg",
-      "rolling_during_compression", "pressure_tolerance", "unbalanced_tolerance", "max_strain_per_step", "max_steps"}},
+      "rolling_during_compression", "pressure_tolerance", "unbalanced_tolerance", "max_strain_per_step", "max_steps",
+      "mode", "restabilise_steps", "restabilise_change"}},
     {"test",
      {"csa_percent", "frequency_Hz", "time_scaling", "target_inertial_number", "scale_each_csa", "max_cycles", "cycles_after_first",
       "delta_f", "p_ratio", "nu_criterion", "fractional_nu"}},
@@ -423,6 +425,125 @@ void readConsolidation(const MapReader& root, ConsolidationSpec& c) {
   c.unbalancedTolerance = m.number("unbalanced_tolerance", 1e-3, Range::positive(1));
   c.maxStrainPerStep = m.number("max_strain_per_step", 1e-4, Range::positive(0.1));
   c.maxSteps = m.integer("max_steps", 2'000'000, 1, 1'000'000'000'000);
+  c.mode = m.choice("mode", 0, {"reconsolidate", "as_is"}) == 0 ? ConsolidationMode::Reconsolidate : ConsolidationMode::AsIs;
+  c.restabiliseSteps = m.integer("restabilise_steps", 100'000, 1000, 1'000'000'000'000, "steps");
+  c.restabiliseChange = m.number("restabilise_change", 0.002, Range::positive(1));
+}
+
+// ---- sample.packing: the user's own samples ------------------------------------------------------------
+
+// One file read, checked and described: its format, cell, e, d50 and the largest overlap (through an
+// engine with the campaign's law, which also applies the engine's own cell-size check).
+ImportedPacking describePacking(const std::string& path, PackingFormat format, const CampaignSpec& spec) {
+  const PackingRead read = readPacking(path, format, spec.sample.packingCell);
+  const Packing& p = read.packing;
+  ImportedPacking f;
+  f.path = path;
+  f.format = read.format;
+  f.detected = format == PackingFormat::Auto;
+  f.cellFromFile = read.cellFromFile;
+  f.particles = p.radius.size();
+  f.cell = p.cell;
+  f.voidRatio = voidRatio(p);
+  f.d50 = massMedianDiameter(p);
+  f.minRadius = *std::min_element(p.radius.begin(), p.radius.end());
+  f.meanParticleVolume = 0;
+  for (double r : p.radius) f.meanParticleVolume += 4.0 / 3.0 * M_PI * r * r * r / static_cast<double>(f.particles);
+  f.wrapped = read.wrapped;
+  EngineSettings settings = engineSettings(spec);
+  settings.particlesPerPart = 0;
+  settings.threads = 1;
+  try {
+    Engine engine(PeriodicCell(p.cell), settings, contactParams(spec));
+    for (std::size_t i = 0; i < f.particles; ++i) engine.addParticle(p.position[i], p.radius[i], i);
+    engine.prepare();
+    f.maxOverlap = engine.maxRelativeOverlap();
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput) throw;
+    badInput(path + ": " + e.what());
+  }
+  if (f.maxOverlap > kMaxImportedOverlap) {
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  ": grains overlap heavily: the largest overlap is %.3g %% of the smaller radius; accepted: at most "
+                  "%.3g %% (a packing in equilibrium overlaps by well under 1 %%)",
+                  100 * f.maxOverlap, 100 * kMaxImportedOverlap);
+    badInput(path + text);
+  }
+  if (f.particles < static_cast<std::size_t>(kMinParticles))
+    badInput(path + ": has " + std::to_string(f.particles) + " particles; accepted: at least " +
+             std::to_string(kMinParticles));
+  return f;
+}
+
+void readPackings(const MapReader& root, const LoadOptions& options, CampaignSpec& spec) {
+  const MapReader m = root.section("sample", keysOf("sample"));
+  const MapReader cons = root.section("consolidation", keysOf("consolidation"));
+  SamplingSpec& s = spec.sample;
+  std::vector<std::string> files;
+  if (!options.packingOverride.empty()) {
+    files.push_back(options.packingOverride);
+  } else if (const Node* n = m.value("packing")) {
+    const std::string accepted = "a packing file, or a list of them (one sample each)";
+    if (n->kind == Node::Kind::Scalar) {
+      files.push_back(besideCampaign(spec.sourcePath, n->scalar).string());
+    } else {
+      const Node* list = m.list("packing", 100'000, accepted);
+      for (const Node& item : list->items) {
+        if (item.kind != Node::Kind::Scalar || item.scalar.empty())
+          yaml::fail(m.document(), item.mark, m.keyPath("packing"), "has an item that is not a file name", accepted);
+        files.push_back(besideCampaign(spec.sourcePath, item.scalar).string());
+      }
+      if (files.empty()) m.failAt("packing", "is an empty list", accepted);
+    }
+  }
+  if (files.empty()) {
+    for (const char* key : {"packing_format", "packing_cell_mm"})
+      if (m.has(key)) m.failAt(key, "has no effect without sample.packing", "sample.packing: FILE, or no " + std::string(key));
+    if (spec.consolidation.mode == ConsolidationMode::AsIs)
+      cons.failAt("mode", "as_is keeps an imported packing, and there is none", "reconsolidate, or sample.packing: FILE");
+    return;
+  }
+  // A campaign that names its packings refuses the generator's keys; --packing on the command line
+  // replaces the generated sample of any campaign, whose generator keys are then not used.
+  const bool fromKey = options.packingOverride.empty();
+  for (const char* key : {"particles", "cell_policy", "cell_size_mm", "cloud_solid_fraction", "drawing"})
+    if (fromKey && m.has(key)) m.failAt(key, "is set by the packing file (sample.packing)", "no sample." + std::string(key));
+  if (s.cov.size() > 1) m.failAt("cov", "has several levels, and sample.packing's samples have no PSD to perturb",
+                                 "one level (or no cov) with sample.packing");
+  if (fromKey && m.has("realizations") && s.realizations != static_cast<std::int64_t>(files.size()))
+    m.failAt("realizations", "is not the number of files in sample.packing (" + std::to_string(files.size()) + ")",
+             "no realizations, or one per packing file");
+  s.cov = {CovLevel{0, {}}};
+  s.realizations = static_cast<std::int64_t>(files.size());
+  s.realizationsPerLevel.clear();
+
+  std::string formatName = options.packingFormatOverride;
+  if (formatName.empty()) formatName = kPackingFormatNames[m.choice("packing_format", 0, kPackingFormatNames)];
+  const auto known = std::find(kPackingFormatNames.begin(), kPackingFormatNames.end(), formatName);
+  if (known == kPackingFormatNames.end())
+    badInput("--packing-format: '" + formatName + "' is not a packing format; accepted: " +
+             yaml::joinChoices(kPackingFormatNames));
+  const auto format = static_cast<PackingFormat>(known - kPackingFormatNames.begin());
+  if (const Node* n = m.value("packing_cell_mm")) {
+    const std::string accepted = "3 edges [Lx, Ly, Lz] or the 9 entries of H row by row, in mm";
+    const Node* list = m.list("packing_cell_mm", 9, accepted);
+    if (list->items.size() != 3 && list->items.size() != 9)
+      yaml::fail(m.document(), n->mark, m.keyPath("packing_cell_mm"), "has " + std::to_string(list->items.size()) + " numbers", accepted);
+    std::vector<double> v;
+    for (std::size_t i = 0; i < list->items.size(); ++i)
+      v.push_back(1e-3 * readNumber(m.document(), list->items[i], item(m.keyPath("packing_cell_mm"), i),
+                                    list->items.size() == 3 ? Range::positive(1e6, "mm") : Range::closed(-1e6, 1e6, "mm")));
+    Mat3 h = Mat3::Zero();
+    if (v.size() == 3) h.diagonal() << v[0], v[1], v[2];
+    else
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) h(a, b) = v[3 * a + b];
+    if (!(h.determinant() > 0)) m.failAt("packing_cell_mm", "has det H <= 0", accepted + ", with det H > 0");
+    s.packingCell = h;
+  }
+  for (const std::string& file : files) s.packings.push_back(describePacking(file, format, spec));
+  s.particles = static_cast<std::int64_t>(s.packings.front().particles);
 }
 
 void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpec& t) {
@@ -709,7 +830,7 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
 void checkDerived(const MapReader& root, const CampaignSpec& spec) {
   const CampaignPlan plan = planCampaign(spec);
   const SamplingSpec& s = spec.sample;
-  if (s.cellPolicy == CellPolicy::FixedCell &&
+  if (s.packings.empty() && s.cellPolicy == CellPolicy::FixedCell &&
       !(plan.particles >= kMinParticles && plan.particles <= kMaxParticles)) {
     // The cell edge that holds n grains of this material at e0.
     const auto edgeMm = [&](double n) {
@@ -763,6 +884,7 @@ CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
   readSample(root, spec);
   readContact(root, spec.sourcePath, spec.contact);
   readNumerics(root, spec.numerics);
+  readPackings(root, options, spec);
   readTest(root, spec.numerics, spec.test);
   const MapReader testSection = root.section("test", keysOf("test"));
   readDesign(root, spec, testSection.has("csa_percent"));
@@ -863,6 +985,13 @@ ConsolidationOptions consolidationOptions(const CampaignSpec& spec) {
   return out;
 }
 
+RestabiliseOptions restabiliseOptions(const CampaignSpec& spec) {
+  RestabiliseOptions out;
+  out.maxSteps = static_cast<std::uint64_t>(spec.consolidation.restabiliseSteps);
+  out.pressureChange = spec.consolidation.restabiliseChange;
+  return out;
+}
+
 CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa) {
   const CyclicTestSpec& t = spec.test;
   CyclicTestOptions out;
@@ -952,6 +1081,8 @@ const char* toString(TimeScaling t) {
 }
 const char* toString(NuCriterion c) { return c == NuCriterion::Degradation ? "delta" : "p_ratio"; }
 const char* toString(InertialAction a) { return a == InertialAction::Warn ? "warn" : "fail"; }
+const char* toString(ConsolidationMode m) { return m == ConsolidationMode::AsIs ? "as_is" : "reconsolidate"; }
+
 const char* toString(StiffnessLaw l) { return l == StiffnessLaw::PressureScaled ? "pressure_scaled" : "young"; }
 const char* toString(StiffnessCombination c) { return c == StiffnessCombination::Series ? "series" : "harmonic_mean"; }
 

@@ -15,6 +15,7 @@
 #include "CundallStrack.h"
 #include "CyclicTriaxialTest.h"
 #include "Engine.h"
+#include "PackingText.h"
 #include "ParticleSizeDistribution.h"
 #include "SampleGenerator.h"
 
@@ -61,6 +62,25 @@ struct CovLevel {
   std::vector<double> values() const { return perSieve.empty() ? std::vector<double>{value} : perSieve; }
 };
 
+/// A packing of the user's own (sample.packing), read and checked when the campaign is loaded.
+struct ImportedPacking {
+  std::string path;                       // as resolved (relative to the campaign's folder)
+  PackingFormat format = PackingFormat::Auto;  // the format used (detected under auto)
+  bool detected = false;                  // the format came from the content, not sample.packing_format
+  bool cellFromFile = true;               // false: from sample.packing_cell_mm
+  std::size_t particles = 0;
+  Mat3 cell = Mat3::Identity();           // H [m]
+  double voidRatio = 0;                   // e of the file, overlaps ignored [-]
+  double d50 = 0;                         // mass median diameter [m]
+  double minRadius = 0, meanParticleVolume = 0;  // [m], [m³]
+  double maxOverlap = 0;                  // largest overlap / smaller radius [-]
+  std::size_t wrapped = 0;                // centres wrapped into the cell
+};
+
+/// Above this largest overlap (of the smaller radius) an imported packing is refused: the grains'
+/// stored elastic energy would blow the sample apart at the first step.
+inline constexpr double kMaxImportedOverlap = 0.05;
+
 struct SamplingSpec {
   std::vector<CovLevel> cov;
   std::int64_t realizations = 10;         // per COV level: the largest, when levels have their own counts
@@ -76,6 +96,8 @@ struct SamplingSpec {
   double cloudSolidFraction = 0.3;        // solid fraction of the gas-like cloud before compression [-]
   double targetStandardError = 0;         // > 0: stop a level once sd/(√k·mean) of N_U ≤ this at every CSA
   std::int64_t minRealizations = 5;       // ... but not before this many (analysis/StoppingRule.h)
+  std::vector<ImportedPacking> packings;  // sample.packing: realization r is packings[r mod size]; empty: generated
+  std::optional<Mat3> packingCell;        // sample.packing_cell_mm [m], for YADE text without a cell header
 };
 
 struct ContactSpec {
@@ -94,7 +116,12 @@ struct ContactSpec {
   std::vector<std::string> overridden;    // keys the campaign set over the law file's values
 };
 
+enum class ConsolidationMode { Reconsolidate, AsIs };
+
 struct ConsolidationSpec {
+  ConsolidationMode mode = ConsolidationMode::Reconsolidate;  // as_is: an imported packing kept (sample.packing)
+  std::int64_t restabiliseSteps = 100'000;  // as_is: at most this many constant-volume steps ...
+  double restabiliseChange = 0.002;       // ... ending once p changes by less than this per 1000 steps [-]
   double sigma0 = 1e5;                    // [Pa] isotropic confining pressure (also enters k_i)
   double e0 = 0.608;                      // target void ratio [-]
   double initialFrictionDeg = 30;         // [°] friction while compressing
@@ -266,7 +293,11 @@ struct CampaignSpec {
 };
 
 struct LoadOptions {
+  LoadOptions() = default;
+  explicit LoadOptions(std::string output) : outputOverride(std::move(output)) {}
   std::string outputOverride;             // --output PATH (relative to the working directory)
+  std::string packingOverride;            // --packing FILE: as sample.packing (relative to the working directory)
+  std::string packingFormatOverride;      // --packing-format: as sample.packing_format
 };
 
 /// The campaign with one point's values set (names as pointParameters(), in their order).
@@ -292,6 +323,8 @@ ParticleSizeDistribution targetPsd(const CampaignSpec& spec);
 /// The sample generator's spec: policy, N, cell, e0, cloud, drawing, fines size.
 SampleSpec sampleSpec(const CampaignSpec& spec);
 ConsolidationOptions consolidationOptions(const CampaignSpec& spec);
+/// consolidation.mode: as_is, its constant-volume re-stabilisation.
+RestabiliseOptions restabiliseOptions(const CampaignSpec& spec);
 /// One strain-controlled test at `csa` [-] with the configured frequency. Under time scaling the
 /// caller sets `frequency` (and the engine's density) from CampaignPlan; `historyEvery` (steps) from
 /// outputs.history_per_cycle and the time step, both known only once a sample exists.
@@ -310,6 +343,7 @@ const char* toString(CampaignType t);
 const char* toString(TimeScaling t);
 const char* toString(NuCriterion c);
 const char* toString(InertialAction a);
+const char* toString(ConsolidationMode m);
 const char* toString(StiffnessLaw l);
 const char* toString(StiffnessCombination c);
 

@@ -101,6 +101,15 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
   }
   plan.minRadius = plan.sizeScale * spec.material.sieveSize.front() / 2;
   plan.d50 = plan.sizeScale * targetPsd(spec).d50();
+  if (!s.packings.empty()) {  // the user's own samples: the first file stands for them all
+    const ImportedPacking& f = s.packings.front();
+    plan.particles = static_cast<double>(f.particles);
+    plan.particlesEstimated = false;
+    plan.meanParticleVolume = f.meanParticleVolume;
+    plan.sizeScale = 1;
+    plan.minRadius = f.minRadius;
+    plan.d50 = f.d50;
+  }
 
   // Time scaling picks f (or ρ) so that the largest CSA reaches the target inertial number, and every
   // test shares that loading, as in the paper's constant-frequency tests; with test.scale_each_csa every
@@ -203,13 +212,39 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   }
   o << "  tests:         " << plural(plan.samples, "sample") << " x " << plural(plan.csaCount, "CSA") << " ("
     << percentList(t.csa) << ") = " << plural(plan.tests, "test") << "\n";
-  o << "  each sample:   " << (plan.particlesEstimated ? "about " : "") << count(plan.particles) << " particles ("
-    << yamlName(s.cellPolicy) << " policy";
-  if (s.cellPolicy != CellPolicy::Particles) o << ", cell " << num(s.cellSize * 1e3) << " mm";
-  if (s.cellPolicy == CellPolicy::FixedCellAndCount) o << ", sizes scaled by about " << num(plan.sizeScale);
-  o << ", " << yamlName(s.drawing) << "-based drawing)\n";
+  if (s.packings.empty()) {
+    o << "  each sample:   " << (plan.particlesEstimated ? "about " : "") << count(plan.particles) << " particles ("
+      << yamlName(s.cellPolicy) << " policy";
+    if (s.cellPolicy != CellPolicy::Particles) o << ", cell " << num(s.cellSize * 1e3) << " mm";
+    if (s.cellPolicy == CellPolicy::FixedCellAndCount) o << ", sizes scaled by about " << num(plan.sizeScale);
+    o << ", " << yamlName(s.drawing) << "-based drawing)\n";
+  }
+  for (const ImportedPacking& f : s.packings) {
+    const Mat3& h = f.cell;
+    const bool box = h(0, 1) == 0 && h(0, 2) == 0 && h(1, 0) == 0 && h(1, 2) == 0 && h(2, 0) == 0 && h(2, 1) == 0;
+    o << "  packing:       " << f.path << " (" << toString(f.format) << " format, " << (f.detected ? "detected" : "as set")
+      << "): " << count(static_cast<double>(f.particles)) << " particles, e " << num(f.voidRatio) << ", d50 "
+      << num(f.d50 * 1e3) << " mm, cell ";
+    if (box) {
+      o << num(h(0, 0) * 1e3) << " x " << num(h(1, 1) * 1e3) << " x " << num(h(2, 2) * 1e3) << " mm";
+    } else {
+      o << "H [mm] =";
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) o << (b == 0 ? (a == 0 ? " [" : "; ") : " ") << num(h(a, b) * 1e3);
+      o << "] (triclinic)";
+    }
+    o << (f.cellFromFile ? "" : " from sample.packing_cell_mm") << ", largest overlap " << num(100 * f.maxOverlap)
+      << " % of r";
+    if (f.wrapped > 0) o << ", " << f.wrapped << " centres wrapped into the cell";
+    o << "\n";
+  }
   if (const std::string w = representativenessWarning(plan.particles); !w.empty())
     o << "                 warning: " << w << "\n";
+  if (c.mode == ConsolidationMode::AsIs)
+    o << "  consolidation: as_is: positions kept, zero contact history, constant volume for at most "
+      << c.restabiliseSteps << " steps or until p changes by less than " << num(100 * c.restabiliseChange)
+      << " % per 1000 steps (sigma0 " << num(c.sigma0 / 1e3) << " kPa enters the pressure-scaled k only)\n";
+  else
   o << "  consolidation: to sigma0 " << num(c.sigma0 / 1e3) << " kPa and e0 " << num(c.e0) << ", friction from "
     << num(c.initialFrictionDeg) << " deg down, "
     << (c.frictionStepDeg > 0 ? "in " + num(c.frictionStepDeg) + " deg steps"
@@ -371,7 +406,10 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
         {"max_strain_per_step", c.maxStrainPerStep},
         {"pressure_tolerance", c.pressureTolerance},
         {"unbalanced_tolerance", c.unbalancedTolerance},
-        {"max_steps", c.maxSteps}}},
+        {"max_steps", c.maxSteps},
+        {"mode", toString(c.mode)},
+        {"restabilise_steps", c.restabiliseSteps},
+        {"restabilise_change", c.restabiliseChange}}},
       {"test",
        {{"csa", t.csa},
         {"frequency_Hz", t.frequency},
@@ -430,6 +468,21 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
                {"consolidation_included", false},
                {"parts", plan.parts},
                {"threads_per_task", plan.threadsPerTask}};
+  json packings = json::array();
+  for (const ImportedPacking& f : s.packings) {
+    packings.push_back({{"file", f.path},
+                        {"format", toString(f.format)},
+                        {"format_detected", f.detected},
+                        {"particles", f.particles},
+                        {"cell_m", {{f.cell(0, 0), f.cell(0, 1), f.cell(0, 2)},
+                                    {f.cell(1, 0), f.cell(1, 1), f.cell(1, 2)},
+                                    {f.cell(2, 0), f.cell(2, 1), f.cell(2, 2)}}},
+                        {"void_ratio", f.voidRatio},
+                        {"d50_m", f.d50},
+                        {"max_relative_overlap", f.maxOverlap},
+                        {"wrapped", f.wrapped}});
+  }
+  j["spec"]["sample"]["packing"] = packings;
   return j.dump(2) + "\n";
 }
 

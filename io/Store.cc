@@ -90,6 +90,11 @@ const std::vector<Def>& schema() {
       {"/consolidation/friction_steps", Kind::I32, Dim::T, "-", "friction reductions"},
       {"/consolidation/re_servoed", Kind::I8, Dim::T, "-", "1 when the calibrated swap needed a re-servo to sigma0"},
       {"/consolidation/steps", Kind::U64, Dim::T, "steps", "DEM steps of the consolidation"},
+      {"/consolidation/coordination", Kind::F64, Dim::T, "-", "coordination number Z the tests start from"},
+      {"/consolidation/void_ratio_before", Kind::F64, Dim::T, "-", "e of the sample as it came (cloud or imported packing)"},
+      {"/consolidation/pressure_before", Kind::F64, Dim::T, "Pa", "p of the sample as it came, zero contact history"},
+      {"/consolidation/coordination_before", Kind::F64, Dim::T, "-", "Z of the sample as it came"},
+      {"/consolidation/as_is", Kind::I8, Dim::T, "-", "1: an imported packing kept as it is (consolidation.mode: as_is)"},
       // The tests.
       {"/tests/amplitude", Kind::F64, Dim::TC, "-", "CSA (strain control) or CSR (stress control) asked for"},
       {"/tests/frequency", Kind::F64, Dim::TC, "Hz", "loading frequency after time scaling"},
@@ -673,6 +678,11 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
   m.put1("/consolidation/friction_steps", t, static_cast<std::int32_t>(c.frictionSteps));
   m.put1("/consolidation/re_servoed", t, static_cast<std::int8_t>(c.reServoed ? 1 : 0));
   m.put1("/consolidation/steps", t, static_cast<std::uint64_t>(c.steps));
+  m.put1("/consolidation/coordination", t, c.coordination);
+  m.put1("/consolidation/void_ratio_before", t, c.voidRatioBefore);
+  m.put1("/consolidation/pressure_before", t, c.pressureBefore);
+  m.put1("/consolidation/coordination_before", t, c.coordinationBefore);
+  m.put1("/consolidation/as_is", t, static_cast<std::int8_t>(c.asIs ? 1 : 0));
 
   // The tests, [C], and their cycles, [C][K]; tests not run keep NaN, and fail with the task.
   std::vector<double> amplitude(C, kNaN), frequency(C, kNaN), density(C, kNaN), nu(C, kNaN), nuP(C, kNaN),
@@ -916,6 +926,11 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   c.frictionSteps = static_cast<int>(at("/consolidation/friction_steps", t));
   c.reServoed = at("/consolidation/re_servoed", t) != 0;
   c.steps = static_cast<std::uint64_t>(at("/consolidation/steps", t));
+  c.coordination = at("/consolidation/coordination", t);
+  c.voidRatioBefore = at("/consolidation/void_ratio_before", t);
+  c.pressureBefore = at("/consolidation/pressure_before", t);
+  c.coordinationBefore = at("/consolidation/coordination_before", t);
+  c.asIs = at("/consolidation/as_is", t) != 0;
 
   const auto testsRun = std::min(C, static_cast<std::size_t>(at("/tasks/tests_run", t)));
   for (std::size_t j = 0; j < testsRun; ++j) {

@@ -8,6 +8,7 @@
 #include "CampaignPlan.h"
 #include "Consolidation.h"
 #include "Error.h"
+#include "PackingText.h"
 #include "ParticleSizeDistribution.h"
 #include "SampleGenerator.h"
 
@@ -15,7 +16,7 @@ namespace sgf {
 
 namespace {
 
-constexpr std::uint64_t kRunMagic = 0x32304e5552474753ull;  // "SGGRUN02"
+constexpr std::uint64_t kRunMagic = 0x33304e5552474753ull;  // "SGGRUN03" (03: the packing's before/after state)
 
 bool recoverable(const Error& e) { return e.kind() == ErrorKind::Numerical || e.kind() == ErrorKind::Physical; }
 
@@ -84,7 +85,39 @@ double RealizationRun::expectedCost() const {
   return plan.particles * plan.stepsPerCycle * plan.typicalCycles * static_cast<double>(spec_.test.csa.size());
 }
 
+// The user's own sample (sample.packing): realization r is file r mod count. consolidation.mode as_is
+// keeps it as it is (constant-volume re-stabilisation with the test law), reconsolidate runs the
+// servo and friction reduction to σ0 and e0 from it.
+void RealizationRun::prepareImported() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto& files = spec_.sample.packings;
+  const ImportedPacking& f = files[static_cast<std::size_t>(key_.realization) % files.size()];
+  const Packing p = readPacking(f.path, f.format, spec_.sample.packingCell).packing;
+  result_.particles = p.radius.size();
+  std::vector<double> diameters;
+  for (double r : p.radius) diameters.push_back(2 * r);
+  result_.byMass = measureGrading(diameters, spec_.material.sieveSize, SizeBasis::Mass, spec_.sample.dFines);
+  result_.byNumber = measureGrading(diameters, spec_.material.sieveSize, SizeBasis::Number, spec_.sample.dFines);
+  const ContactParams law = contactParams(spec_);
+  Engine engine(PeriodicCell(p.cell), engineSettings(spec_), law);
+  for (std::size_t i = 0; i < p.radius.size(); ++i) engine.addParticle(p.position[i], p.radius[i], i);
+  if (spec_.consolidation.mode == ConsolidationMode::AsIs) {
+    result_.consolidation = restabilise(engine, law, restabiliseOptions(spec_));
+  } else {
+    engine.prepare();
+    const double e = engine.voidRatio(), pressure = engine.meanStress(), z = engine.coordinationNumber();
+    result_.consolidation = consolidate(engine, law, consolidationOptions(spec_));
+    result_.consolidation.pressureBefore = pressure;
+    result_.consolidation.coordinationBefore = z;
+    result_.consolidation.voidRatioBefore = e;
+  }
+  result_.steps += result_.consolidation.steps;
+  consolidated_.emplace(std::move(engine));
+  result_.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
+
 void RealizationRun::prepareSample() {
+  if (!spec_.sample.packings.empty()) return prepareImported();
   const auto wall0 = std::chrono::steady_clock::now();
   const std::uint64_t seed = spec_.seed;
   const double cov = result_.cov;

@@ -1,7 +1,8 @@
 #pragma once
 // The DEM task of the farm: one realization of one COV level (at one parameter point, for Morris and
 // calibrate campaigns), from its seeds to every CSA's result.
-//   sample:  perturbed PSD (stream "psd"), sizes ("radii"), gas-like cloud ("placement")
+//   sample:  perturbed PSD (stream "psd"), sizes ("radii"), gas-like cloud ("placement"); or the user's
+//            own packing (sample.packing), kept as it is or reconsolidated (consolidation.mode)
 //   consolidation to σ0 and e0 (one slice: it cannot be split)
 //   tests:   each CSA on a copy of the consolidated sample, in slices, checkpointable mid-test
 // Numerical or physical failures are recorded (the realization's, or one test's) and never thrown.
@@ -31,6 +32,7 @@ public:
 private:
   enum class Phase : int { Sample = 0, Testing = 1, Done = 2 };
   void prepareSample();
+  void prepareImported();
   void startTest();
   void finishTest(const std::string& failure);
 

@@ -26,7 +26,7 @@ Layout farmLayout(int cores, std::size_t tasks, int parts) {
 
 Action addCheckVerb(CLI::App& app) {
   struct Options {
-    std::string file, output;
+    std::string file, output, packing, packingFormat;
     bool json = false;
     int layoutCores = 0;
   };
@@ -35,13 +35,19 @@ Action addCheckVerb(CLI::App& app) {
   auto o = std::make_shared<Options>();
   check->add_option("campaign", o->file, "campaign file (YAML, schema 1; README.md lists every key)")->required();
   check->add_option("--output", o->output, "store path overriding campaign.output (relative to the working directory)");
+  check->add_option("--packing", o->packing, "describe the campaign with this packing file as sample.packing");
+  check->add_option("--packing-format", o->packingFormat, "format of --packing: auto (by content), sgf, yade or lammps")
+      ->check(CLI::IsMember({"auto", "sgf", "yade", "lammps"}));
   check->add_flag("--json", o->json, "print the plan, the resolved spec (SI units) and the cost as JSON");
   check->add_option("--layout", o->layoutCores,
                     "print only 'RANKS THREADS' for this many cores: how the job scripts split them between farm "
                     "ranks and threads per task")
       ->check(CLI::Range(1, 1 << 24));
   return [o] {
-    const CampaignSpec spec = loadCampaign(o->file, LoadOptions{o->output});
+    LoadOptions load(o->output);
+    load.packingOverride = o->packing;
+    load.packingFormatOverride = o->packingFormat;
+    const CampaignSpec spec = loadCampaign(o->file, load);
     const CampaignPlan plan = planCampaign(spec);
     if (o->layoutCores > 0) {
       // The farm is perfectly parallel while there are tasks for every core; threads (less than

@@ -2,6 +2,7 @@
 // for calibration and debugging; --json for machines, --plot DIR for the q–ε loops, the q–p stress path,
 // q_max and p per cycle and r_u (gnuplot).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +24,7 @@ namespace sgf::cli {
 namespace {
 
 struct TriaxialOptions {
-  std::string file, plotDir, packing;
+  std::string file, plotDir, packing, exportFormat = "sgf", importPacking, importFormat;
   std::size_t covIndex = 0;
   std::int64_t realization = 0;
   bool json = false;
@@ -80,7 +81,10 @@ void plot(const std::string& dir, const TestRecord& t, std::size_t index) {
 }
 
 int runTriaxial(const TriaxialOptions& o) {
-  const CampaignSpec spec = loadCampaign(o.file);
+  LoadOptions load;
+  load.packingOverride = o.importPacking;
+  load.packingFormatOverride = o.importFormat;
+  const CampaignSpec spec = loadCampaign(o.file, load);
   if (o.covIndex >= spec.sample.cov.size())
     badInput(o.file + ": --cov-index " + std::to_string(o.covIndex) + " out of range; accepted: 0.." +
              std::to_string(spec.sample.cov.size() - 1));
@@ -94,7 +98,9 @@ int runTriaxial(const TriaxialOptions& o) {
   task.advance(0);  // sample and consolidation
   if (!o.packing.empty() && task.consolidated()) {
     const Engine& e = *task.consolidated();
-    writePackingText(o.packing, Packing{e.cell().h(), e.particles().x, e.particles().radius});
+    const auto format = std::find(kPackingFormatNames.begin(), kPackingFormatNames.end(), o.exportFormat);
+    writePacking(o.packing, Packing{e.cell().h(), e.particles().x, e.particles().radius},
+                 static_cast<PackingFormat>(format - kPackingFormatNames.begin()));
   }
   while (!task.advance(1u << 16)) {
   }
@@ -117,6 +123,14 @@ int runTriaxial(const TriaxialOptions& o) {
   j["fines_percent"] = r.byMass.fines;
   j["scale_factor"] = r.scaleFactor;
   j["consolidation_steps"] = c.steps;
+  j["consolidation_mode"] = spec.sample.packings.empty() ? "generated" : toString(spec.consolidation.mode);
+  j["before"] = {{"void_ratio", c.voidRatioBefore}, {"p_Pa", c.pressureBefore}, {"coordination", c.coordinationBefore}};
+  j["after"] = {{"void_ratio", c.voidRatio}, {"p_Pa", c.pressure}, {"coordination", c.coordination}};
+  if (!spec.sample.packings.empty()) {
+    const ImportedPacking& f = spec.sample.packings[static_cast<std::size_t>(o.realization) % spec.sample.packings.size()];
+    j["packing"] = {{"file", f.path}, {"format", toString(f.format)}, {"particles", f.particles},
+                    {"restabilised", c.settled}};
+  }
   j["steps"] = r.steps;
   j["wall_s"] = r.wallSeconds;
   j["tests"] = nlohmann::json::array();
@@ -163,6 +177,12 @@ int runTriaxial(const TriaxialOptions& o) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
+  if (!spec.sample.packings.empty())
+    std::cout << "packing " << j["packing"]["file"].get<std::string>() << " (" << j["packing"]["format"].get<std::string>()
+              << "), " << toString(spec.consolidation.mode) << ": e " << c.voidRatioBefore << " -> " << c.voidRatio
+              << ", p " << c.pressureBefore / 1e3 << " -> " << c.pressure / 1e3 << " kPa, Z " << c.coordinationBefore
+              << " -> " << c.coordination << (c.settled ? "" : " (p still changing at consolidation.restabilise_steps)")
+              << "\n";
   std::cout << spec.name << ": " << r.particles << " particles, e = " << c.voidRatio << ", p0 = " << c.pressure / 1e3
             << " kPa (friction " << c.frictionAtTargetDeg << "° at e0), Cu = " << r.byMass.cu << " by mass, "
             << r.byNumber.cu << " by number; " << r.wallSeconds << " s, " << r.steps << " steps\n";
@@ -188,6 +208,13 @@ Action addTriaxialVerb(CLI::App& app) {
   sub->add_option("--realization", o->realization, "which realization (0-based)")->capture_default_str();
   sub->add_option("--plot", o->plotDir, "write histories, per-cycle tables and q–ε / p plots (PNG) here");
   sub->add_option("--export-packing", o->packing, "write the consolidated packing (text) here");
+  sub->add_option("--export-format", o->exportFormat, "format of --export-packing: sgf, yade or lammps")
+      ->check(CLI::IsMember({"sgf", "yade", "lammps"}))
+      ->capture_default_str();
+  sub->add_option("--packing", o->importPacking,
+                  "test this packing file instead of a generated sample (as sample.packing; consolidation.mode applies)");
+  sub->add_option("--packing-format", o->importFormat, "format of --packing: auto (by content), sgf, yade or lammps")
+      ->check(CLI::IsMember({"auto", "sgf", "yade", "lammps"}));
   sub->add_flag("--json", o->json, "print the result as JSON");
   return [o] { return runTriaxial(*o); };
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <array>
 #include <functional>
 #include <map>
 
@@ -353,6 +354,31 @@ std::vector<BadCase> cases() {
                {},
                "campaign.yaml"});
   c.push_back({"RunVerbMissingFile", "", {"gone.yaml: cannot open the campaign file"}, {}, {}, "gone.yaml"});
+
+  // ---- sample.packing: the user's own samples, each fault one line naming the file (and line) ----------------
+  const std::string own = lines({"schema: 1", "sample: {packing: p.txt}", "campaign: {name: c}"});
+  const auto packing = [](const std::string& text) { return std::map<std::string, std::string>{{"p.txt", text}}; };
+  const std::vector<std::array<std::string, 3>> faults = {  // name, message, p.txt
+      {"PackingEmpty", "p.txt: the packing file is empty", ""},
+      {"PackingNaN", "p.txt:3: z is nan, not a finite number", "# cell 1 1 1\n0.5 0.5 0.5 0.1\n0.5 0.5 nan 0.1\n"},
+      {"PackingNegativeRadius", "p.txt:2: radius -0.1 is not positive", "# cell 1 1 1\n0.5 0.5 0.5 -0.1\n"},
+      {"PackingCellTooSmallForItsLargestGrain",
+       "p.txt: periodic cell too small for its largest grain: width 0.1 m across cell axis 2",
+       "# cell 1 1 0.1\n0.5 0.5 0.05 0.2\n"},
+      {"PackingHeavyOverlap",
+       "p.txt: grains overlap heavily: the largest overlap is 150 % of the smaller radius; accepted: at most 5 %",
+       "# cell 1 1 1\n0.5 0.5 0.5 0.1\n0.55 0.5 0.5 0.1\n"},
+      {"PackingYadeWithoutCell", "p.txt: YADE text without a '# hSize' (or '# cell') header line", "0.5 0.5 0.5 0.1\n"},
+      {"PackingLammpsWrongAtomStyle", "p.txt:5: the Atoms section is '# atomic'; accepted: atom_style sphere",
+       "t\n1 atoms\n0 1 xlo xhi\n0 1 ylo yhi\nAtoms # atomic\n1 1 0.5 0.5 0.5\n"},
+  };
+  for (const auto& [name, message, text] : faults) c.push_back({name, own, {message}, packing(text)});
+  c.push_back({"PackingWithGeneratorKeys", lines({"schema: 1", "sample: {packing: p.txt, particles: 300}"}),
+               {"sample.particles: is set by the packing file (sample.packing)"}, packing("0.5 0.5 0.5 0.1\n")});
+  c.push_back({"AsIsWithoutPacking", lines({"schema: 1", "consolidation: {mode: as_is}"}),
+               {"consolidation.mode: as_is keeps an imported packing, and there is none"}});
+  c.push_back({"TriaxialPackingMissing", lines({"schema: 1"}), {"gone.txt: cannot open packing file"}, {}, {},
+               "triaxial campaign.yaml --packing gone.txt"});
   return c;
 }
 

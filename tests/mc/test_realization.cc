@@ -124,5 +124,65 @@ TEST(Realization, CalibratedLawLiquefiesASmallSampleAt04PercentWithinItsBand) {
   EXPECT_GE(t.byDegradation.cycles, 2 * c.byDegradation.cycles);
 }
 
+
+// ---- the user's own samples (sample.packing, issue 18) ------------------------------------------------
+
+std::string ownPacking(const std::string& contact, const std::string& consolidation, const std::string& extra = "") {
+  return "schema: 1\ncampaign: {name: own}\nmaterial: {file: ottawa_f65}\n"
+         "sample: {packing: " SGF_SOURCE_DIR "/tests/data/packing-500.txt" + extra + "}\n"
+         "contact: {" + contact + "}\nconsolidation: {" + consolidation + "}\n"
+         "test: {csa_percent: [0.4], max_cycles: 2, time_scaling: frequency, target_inertial_number: 5.0e-3}\n"
+         "numerics: {inertial_limit: 1.0e-2}\n";
+}
+
+TEST(Realization, ImportedPacking_AsIsWithYoungsModulusKeepsThePositions) {
+  // YADE's CohFrictMat: k_i = 2·E·r_i; E = 550 MPa is about the pressure-scaled law's stiffness here.
+  const CampaignSpec spec = parseCampaign("own.yaml", ownPacking("law: young, young_modulus_MPa: 550", "mode: as_is"));
+  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  run.advance(0);
+  const RealizationResult& r = run.result();
+  ASSERT_TRUE(r.failure.empty()) << r.failure;
+  const ConsolidationResult& c = r.consolidation;
+  EXPECT_TRUE(c.asIs);
+  EXPECT_EQ(r.particles, 500u);
+  EXPECT_NEAR(c.voidRatioBefore, spec.sample.packings[0].voidRatio, 1e-12);
+  EXPECT_EQ(c.voidRatio, c.voidRatioBefore);
+  EXPECT_NEAR(c.pressureBefore, 110e3, 10e3);  // k·overlap of the exported packing under the stiffer law
+  EXPECT_NEAR(c.pressure, c.pressureBefore, 0.05 * c.pressureBefore);
+  EXPECT_GT(c.coordination, 3.5);
+  EXPECT_NEAR(r.byMass.cu, 1.46, 0.05);  // the grading measured from the file
+  EXPECT_EQ(run.consolidated()->contactParams().law, StiffnessLaw::Young);
+  while (!run.advance(1u << 16)) {
+  }
+  EXPECT_TRUE(r.tests.at(0).failure.empty());
+  EXPECT_GT(r.tests[0].result.csr, 0.5);
+}
+
+TEST(Realization, ImportedPacking_ReconsolidateReachesSigma0AndE0) {
+  const CampaignSpec spec = parseCampaign("own.yaml", ownPacking("friction_deg: 12", "sigma0_kPa: 100, e0: 0.60"));
+  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  run.advance(0);
+  const ConsolidationResult& c = run.result().consolidation;
+  ASSERT_TRUE(run.result().failure.empty()) << run.result().failure;
+  EXPECT_FALSE(c.asIs);
+  EXPECT_NEAR(c.voidRatioBefore, 0.6075, 1e-3);
+  EXPECT_NEAR(c.voidRatio, 0.60, 0.002);
+  EXPECT_NEAR(c.pressure, 100e3, 1e3);
+  EXPECT_GT(c.frictionSteps, 0);
+}
+
+TEST(Realization, ImportedPacking_AFileListGivesOneSampleEach) {
+  const std::string f = SGF_SOURCE_DIR "/tests/data/packing-500.txt";
+  const std::string text = ownPacking("friction_deg: 12", "mode: as_is");
+  std::string list = text;
+  list.replace(list.find("packing: "), std::string("packing: ").size() + f.size(), "packing: [" + f + ", " + f + "]");
+  const CampaignSpec spec = parseCampaign("own.yaml", list);
+  EXPECT_EQ(spec.sample.packings.size(), 2u);
+  EXPECT_EQ(spec.samples(), 2u);
+  EXPECT_EQ(spec.sample.realizations, 2);
+  EXPECT_EQ(spec.sample.packings[1].format, PackingFormat::Sgf);
+  EXPECT_TRUE(spec.sample.packings[1].detected);
+}
+
 }  // namespace
 }  // namespace sgf
