@@ -50,6 +50,7 @@ set_tests_properties(test_mc_slurm_job PROPERTIES LABELS slurm SKIP_RETURN_CODE 
 
 # The real DEM task on small Ottawa F65 samples.
 sgf_unit_test(test_mc_realization SOURCES test_realization.cc LIBS sgf_mc LABELS unit)
+target_compile_definitions(test_mc_realization PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # `sgf-mc triaxial` on an unreachable e0: exit code 1 and a message naming e0 and the e reached.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unreachable_e0.yaml
@@ -98,3 +99,8 @@ add_test(NAME test_calibration_small_moves_to_the_calibrated_law
                  ${MPIEXEC_EXECUTABLE})
 set_tests_properties(test_calibration_small_moves_to_the_calibrated_law PROPERTIES LABELS regression TIMEOUT 1500
                      PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# The regression tier: a cyclic test on the shipped packing tests/data/packing-500.txt against
+# reference q_max per cycle and N_U, within the tolerance stated in the test (a few seconds).
+sgf_unit_test(test_mc_regression_packing SOURCES test_regression_packing.cc LIBS sgf_mc LABELS regression)
+target_compile_definitions(test_mc_regression_packing PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
