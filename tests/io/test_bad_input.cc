@@ -458,6 +458,31 @@ TEST(GoodInput, CheckPrintsThePlanAndWritesNothing) {
   EXPECT_NE(j.out.find("\"store_state\": \"absent\""), std::string::npos) << j.out;
 }
 
+TEST(GoodInput, CheckDescribesAnImportedPackingWithoutRunning) {
+  // 64 grains of r = 0.1 mm on a 4 × 4 × 4 lattice in a 1 mm cube: e = 1/(64·4/3·π·0.1³) − 1 = 2.7302.
+  TempDir dir;
+  std::string yade = "# x y z r [m], no cell header: the campaign gives it\n";
+  for (int i = 0; i < 64; ++i)
+    yade += std::to_string((i % 4 + 0.5) * 0.25e-3) + " " + std::to_string((i / 4 % 4 + 0.5) * 0.25e-3) + " " +
+            std::to_string((i / 16 + 0.5) * 0.25e-3) + " 1e-4\n";
+  dir.write("grains.txt", yade);
+  dir.write("campaign.yaml", "schema: 1\ncampaign: {name: own}\nsample: {packing: grains.txt, packing_cell_mm: [1, 1, 1]}\n"
+                             "consolidation: {mode: as_is}\n");
+  const auto before = test::snapshot(dir.path());
+  const test::RunResult r = test::run(dir.path(), "check campaign.yaml");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("packing:       grains.txt (yade format, detected): 64 particles, e 2.73, "
+                       "d50 0.2 mm, cell 1 x 1 x 1 mm from sample.packing_cell_mm"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("1 COV level (0) x 1 realization = 1 sample"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("consolidation: as_is: positions kept"), std::string::npos) << r.out;
+  EXPECT_EQ(test::snapshot(dir.path()), before);
+  const test::RunResult j = test::run(dir.path(), "check campaign.yaml --json");
+  EXPECT_NE(j.out.find("\"format\": \"yade\""), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"void_ratio\": 2.730"), std::string::npos) << j.out;
+}
+
 TEST(GoodInput, ExistingStoreOfTheSameCampaignIsReadOnly) {
   TempDir dir;
   const std::string text = "schema: 1\ncampaign: {name: same}\n";
