@@ -13,6 +13,7 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "Hdf5.h"
 
@@ -318,12 +319,22 @@ StoreInfo readInfo(hid_t file, const std::string& path) {
   return info;
 }
 
+// Datasets added to schema version 1 after stores were made with it (issue 18: the sample before and
+// after consolidation): a store without them opens, resumes without writing them and reads them as NaN.
+bool addedLater(const std::string& path) {
+  static const std::set<std::string> later = {"/consolidation/coordination", "/consolidation/void_ratio_before",
+                                              "/consolidation/pressure_before", "/consolidation/coordination_before",
+                                              "/consolidation/as_is"};
+  return later.count(path) > 0;
+}
+
 // Opens every dataset of the schema and checks its shape against the layout.
 std::map<std::string, h5::Id> openDatasets(hid_t file, const StoreInfo& info, const std::string& path) {
   std::map<std::string, h5::Id> out;
   for (const Def& d : schema()) {
-    if (H5Lexists(file, d.path, H5P_DEFAULT) <= 0 || H5Oexists_by_name(file, d.path, H5P_DEFAULT) <= 0)
-      badInput(path + ": not a complete sgf-mc store (no dataset " + d.path + ")");
+    const bool missing = H5Lexists(file, d.path, H5P_DEFAULT) <= 0 || H5Oexists_by_name(file, d.path, H5P_DEFAULT) <= 0;
+    if (missing && addedLater(d.path)) continue;
+    if (missing) badInput(path + ": not a complete sgf-mc store (no dataset " + d.path + ")");
     h5::Id ds = h5::dataset(h5::check(H5Dopen2(file, d.path, H5P_DEFAULT), std::string("open ") + d.path));
     if (h5::extent(ds.get()) != dims(d.dim, info.layout))
       badInput(path + ": dataset " + d.path + " does not have the shape its root attributes promise");
@@ -545,6 +556,7 @@ struct StoreWriter::Impl {
 
   // Writes `count` consecutive elements of the dataset starting at the row `row` of its first dimension.
   void writeRow(const std::string& name, std::size_t row, const void* data) {
+    if (addedLater(name) && !datasets.count(name)) return;  // an older store, resumed
     const Def& d = def(name);
     const hid_t id = ds(name);
     std::vector<hsize_t> shape = dims(d.dim, info.layout);
@@ -871,7 +883,9 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   const StoreLayout& L = m.info.layout;
   if (t >= L.tasks) throw Error(ErrorKind::Runtime, m.path + ": task " + std::to_string(t) + " out of range");
   const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
-  const auto at = [&](const char* name, std::size_t i = 0) { return m.num(name).at(i); };
+  const auto at = [&](const char* name, std::size_t i = 0) {
+    return addedLater(name) && !m.datasets.count(name) ? std::nan("") : m.num(name).at(i);
+  };
   const auto row = [&](const char* name, std::size_t from, std::size_t n) {
     const std::vector<double>& v = m.num(name);
     return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from),
@@ -930,7 +944,7 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   c.voidRatioBefore = at("/consolidation/void_ratio_before", t);
   c.pressureBefore = at("/consolidation/pressure_before", t);
   c.coordinationBefore = at("/consolidation/coordination_before", t);
-  c.asIs = at("/consolidation/as_is", t) != 0;
+  c.asIs = at("/consolidation/as_is", t) == 1;
 
   const auto testsRun = std::min(C, static_cast<std::size_t>(at("/tasks/tests_run", t)));
   for (std::size_t j = 0; j < testsRun; ++j) {

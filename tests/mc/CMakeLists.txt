@@ -14,7 +14,7 @@ set(SGF_MC_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 sgf_unit_test(test_mc_plan SOURCES test_plan.cc LIBS sgf_mc_fake LABELS unit)
 
-sgf_unit_test(test_mc_store SOURCES test_store.cc LIBS sgf_mc_fake LABELS unit)
+sgf_unit_test(test_mc_store SOURCES test_store.cc LIBS sgf_mc_fake sgf_hdf5 LABELS unit)
 
 # Spawns sgf-mc-fake under mpiexec -n 1..3 (and the real sgf-mc for `status`).
 add_executable(test_mc_farm test_farm.cc)

@@ -2,6 +2,7 @@
 // written and read back as the task produced them, reopened after a kill -9 of its writer, accepted
 // by io/CampaignStoreCheck; and the atomic task checkpoints.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,6 +52,11 @@ void expectSameResult(const RealizationResult& a, const RealizationResult& b) {
   EXPECT_EQ(a.consolidation.frictionSteps, b.consolidation.frictionSteps);
   EXPECT_EQ(a.consolidation.reServoed, b.consolidation.reServoed);
   EXPECT_EQ(a.consolidation.steps, b.consolidation.steps);
+  EXPECT_TRUE(same(a.consolidation.coordination, b.consolidation.coordination));
+  EXPECT_TRUE(same(a.consolidation.voidRatioBefore, b.consolidation.voidRatioBefore));
+  EXPECT_TRUE(same(a.consolidation.pressureBefore, b.consolidation.pressureBefore));
+  EXPECT_TRUE(same(a.consolidation.coordinationBefore, b.consolidation.coordinationBefore));
+  EXPECT_EQ(a.consolidation.asIs, b.consolidation.asIs);
   EXPECT_EQ(a.failure, b.failure);
   EXPECT_EQ(a.steps, b.steps);
   ASSERT_EQ(a.tests.size(), b.tests.size());
@@ -91,6 +97,31 @@ TEST(Store, CreatedAtItsFinalSizeAndAcceptedAsTheCampaignsOwn) {
   for (TaskStatus s : r.statuses()) EXPECT_EQ(s, TaskStatus::Pending);
   const std::vector<double> seeds = r.numeric("/tasks/realization");
   EXPECT_EQ(seeds[5], 1.0);
+}
+
+TEST(Store, AStoreWithoutTheBeforeAndAfterDatasetsStillOpensResumesAndReads) {
+  // Stores made before issue 18 have no /consolidation/{coordination,*_before,as_is}.
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  {
+    const hid_t file = H5Fopen(f.spec.storePath.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    for (const char* d : {"/consolidation/coordination", "/consolidation/void_ratio_before",
+                          "/consolidation/pressure_before", "/consolidation/coordination_before", "/consolidation/as_is"})
+      EXPECT_GE(H5Ldelete(file, d, H5P_DEFAULT), 0) << d;
+    H5Fclose(file);
+  }
+  RealizationResult produced = test::fakeResult(f.spec, f.plan.tasks[1].key, test::FakeConfig{});
+  produced.consolidation.pressureBefore = 123;
+  {
+    StoreWriter w(f.spec.storePath, StoreAccess::Serial);
+    w.writeTask(1, produced, TaskStatus::Done, "", f.spec.test.nuCriterion);
+    w.close();
+  }
+  const RealizationResult back = StoreReader(f.spec.storePath).realization(1);
+  EXPECT_TRUE(std::isnan(back.consolidation.pressureBefore));
+  EXPECT_FALSE(back.consolidation.asIs);
+  EXPECT_TRUE(same(back.consolidation.voidRatio, produced.consolidation.voidRatio));
 }
 
 TEST(Store, ATaskReadsBackAsItWasProducedAndStatusComesLast) {
