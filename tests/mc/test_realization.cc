@@ -137,7 +137,10 @@ std::string ownPacking(const std::string& contact, const std::string& consolidat
 
 TEST(Realization, ImportedPacking_AsIsWithYoungsModulusKeepsThePositions) {
   // YADE's CohFrictMat: k_i = 2·E·r_i; E = 550 MPa is about the pressure-scaled law's stiffness here.
-  const CampaignSpec spec = parseCampaign("own.yaml", ownPacking("law: young, young_modulus_MPa: 550", "mode: as_is"));
+  // ... and another code's time step, in seconds.
+  std::string text = ownPacking("law: young, young_modulus_MPa: 550", "mode: as_is");
+  text.replace(text.find("inertial_limit"), 0, "fixed_time_step_s: 0.002, ");
+  const CampaignSpec spec = parseCampaign("own.yaml", text);
   RealizationRun run(spec, TaskKey{0, 0, 0, {}});
   run.advance(0);
   const RealizationResult& r = run.result();
@@ -152,6 +155,7 @@ TEST(Realization, ImportedPacking_AsIsWithYoungsModulusKeepsThePositions) {
   EXPECT_GT(c.coordination, 3.5);
   EXPECT_NEAR(r.byMass.cu, 1.46, 0.05);  // the grading measured from the file
   EXPECT_EQ(run.consolidated()->contactParams().law, StiffnessLaw::Young);
+  EXPECT_EQ(run.consolidated()->timeStep(), 0.002);
   while (!run.advance(1u << 16)) {
   }
   EXPECT_TRUE(r.tests.at(0).failure.empty());
