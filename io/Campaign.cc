@@ -509,7 +509,7 @@ void readPackings(const MapReader& root, const LoadOptions& options, CampaignSpe
   const bool fromKey = options.packingOverride.empty();
   for (const char* key : {"particles", "cell_policy", "cell_size_mm", "cloud_solid_fraction", "drawing"})
     if (fromKey && m.has(key)) m.failAt(key, "is set by the packing file (sample.packing)", "no sample." + std::string(key));
-  if (s.cov.size() > 1) m.failAt("cov", "has several levels, and sample.packing's samples have no PSD to perturb",
+  if (fromKey && s.cov.size() > 1) m.failAt("cov", "has several levels, and sample.packing's samples have no PSD to perturb",
                                  "one level (or no cov) with sample.packing");
   if (fromKey && m.has("realizations") && s.realizations != static_cast<std::int64_t>(files.size()))
     m.failAt("realizations", "is not the number of files in sample.packing (" + std::to_string(files.size()) + ")",

@@ -106,7 +106,12 @@ void RealizationRun::prepareImported() {
   } else {
     engine.prepare();
     const double e = engine.voidRatio(), pressure = engine.meanStress(), z = engine.coordinationNumber();
-    result_.consolidation = consolidate(engine, law, consolidationOptions(spec_));
+    try {
+      result_.consolidation = consolidate(engine, law, consolidationOptions(spec_));
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::Physical) throw;
+      throw Error(ErrorKind::Physical, std::string(e.what()) + "; or keep the packing as it is: consolidation.mode: as_is");
+    }
     result_.consolidation.pressureBefore = pressure;
     result_.consolidation.coordinationBefore = z;
     result_.consolidation.voidRatioBefore = e;

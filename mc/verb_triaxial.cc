@@ -96,6 +96,7 @@ int runTriaxial(const TriaxialOptions& o) {
 
   RealizationRun task(run, TaskKey{0, o.covIndex, o.realization, {}});
   task.advance(0);  // sample and consolidation
+  const double timeStep = task.consolidated() ? task.consolidated()->timeStep() : 0;
   if (!o.packing.empty() && task.consolidated()) {
     const Engine& e = *task.consolidated();
     const auto format = std::find(kPackingFormatNames.begin(), kPackingFormatNames.end(), o.exportFormat);
@@ -123,6 +124,7 @@ int runTriaxial(const TriaxialOptions& o) {
   j["fines_percent"] = r.byMass.fines;
   j["scale_factor"] = r.scaleFactor;
   j["consolidation_steps"] = c.steps;
+  j["time_step_s"] = timeStep;
   j["consolidation_mode"] = spec.sample.packings.empty() ? "generated" : toString(spec.consolidation.mode);
   j["before"] = {{"void_ratio", c.voidRatioBefore}, {"p_Pa", c.pressureBefore}, {"coordination", c.coordinationBefore}};
   j["after"] = {{"void_ratio", c.voidRatio}, {"p_Pa", c.pressure}, {"coordination", c.coordination}};
