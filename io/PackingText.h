@@ -15,7 +15,8 @@
 //   `zlo zhi` and optionally `xy xz yz` (triclinic tilt) in the header, then `Atoms # sphere` with
 //   `id type diameter density x y z [ix iy iz]` lines (image flags unwrapped). Other sections are skipped.
 //   Its cell vectors are a = (lx,0,0), b = (xy,ly,0), c = (xz,yz,lz); the writer rotates any other H into
-//   that form.
+//   that form. The density column is written as 2650 kg/m³ and ignored on import (the engine's density
+//   is numerics.density_kg_m3, density scaling included); types are written as 1 and ignored.
 //
 // Numbers are written with 17 significant digits, so export → import → export is identical in every
 // format. Readers throw ErrorKind::BadInput naming file and line (NaN, negative radius, a short line).
