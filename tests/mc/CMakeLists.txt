@@ -104,3 +104,10 @@ set_tests_properties(test_calibration_small_moves_to_the_calibrated_law PROPERTI
 # reference q_max per cycle and N_U, within the tolerance stated in the test (a few seconds).
 sgf_unit_test(test_mc_regression_packing SOURCES test_regression_packing.cc LIBS sgf_mc LABELS regression)
 target_compile_definitions(test_mc_regression_packing PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Your own samples through the farm: two packing files (sgf and LAMMPS) on 2 ranks, before/after in the store.
+add_test(NAME test_mc_packing_farm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packing_farm_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
+                 ${MPIEXEC_EXECUTABLE})
+set_tests_properties(test_mc_packing_farm PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+                     ENVIRONMENT "${SGF_MC_ROOT_ENV}")
