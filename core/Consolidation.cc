@@ -131,7 +131,7 @@ ConsolidationResult restabilise(Engine& engine, const ContactParams& law, const 
     engine.run(n);
     done += n;
     const double now = engine.meanStress();
-    if (n == o.window && std::abs(now - p) <= o.pressureChange * std::abs(now)) {
+    if (o.pressureChange > 0 && n == o.window && std::abs(now - p) <= o.pressureChange * std::abs(now)) {
       r.settled = true;
       break;
     }

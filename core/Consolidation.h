@@ -52,7 +52,8 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
 
 /// An imported packing kept as it is (consolidation.mode: as_is): the positions stay, contact history
 /// starts at zero, the test law is set, and the volume is held (L = 0) while the stress re-stabilises,
-/// until p changes by less than `pressureChange`·|p| over `window` steps, or for `maxSteps` steps.
+/// until p changes by less than `pressureChange`·|p| over `window` steps, or for `maxSteps` steps
+/// (exactly that many when pressureChange = 0).
 struct RestabiliseOptions {
   std::uint64_t maxSteps = 100'000;
   double pressureChange = 0.002;    // 0.2 % ...

@@ -427,7 +427,7 @@ void readConsolidation(const MapReader& root, ConsolidationSpec& c) {
   c.maxSteps = m.integer("max_steps", 2'000'000, 1, 1'000'000'000'000);
   c.mode = m.choice("mode", 0, {"reconsolidate", "as_is"}) == 0 ? ConsolidationMode::Reconsolidate : ConsolidationMode::AsIs;
   c.restabiliseSteps = m.integer("restabilise_steps", 100'000, 1000, 1'000'000'000'000, "steps");
-  c.restabiliseChange = m.number("restabilise_change", 0.002, Range::positive(1));
+  c.restabiliseChange = m.number("restabilise_change", 0.002, Range::closed(0, 1));
 }
 
 // ---- sample.packing: the user's own samples ------------------------------------------------------------

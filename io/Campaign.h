@@ -121,7 +121,7 @@ enum class ConsolidationMode { Reconsolidate, AsIs };
 struct ConsolidationSpec {
   ConsolidationMode mode = ConsolidationMode::Reconsolidate;  // as_is: an imported packing kept (sample.packing)
   std::int64_t restabiliseSteps = 100'000;  // as_is: at most this many constant-volume steps ...
-  double restabiliseChange = 0.002;       // ... ending once p changes by less than this per 1000 steps [-]
+  double restabiliseChange = 0.002;       // ... ending once p changes by less than this per 1000 steps [-] (0: never)
   double sigma0 = 1e5;                    // [Pa] isotropic confining pressure (also enters k_i)
   double e0 = 0.608;                      // target void ratio [-]
   double initialFrictionDeg = 30;         // [°] friction while compressing

@@ -183,7 +183,8 @@ int runTriaxial(const TriaxialOptions& o) {
     std::cout << "packing " << j["packing"]["file"].get<std::string>() << " (" << j["packing"]["format"].get<std::string>()
               << "), " << toString(spec.consolidation.mode) << ": e " << c.voidRatioBefore << " -> " << c.voidRatio
               << ", p " << c.pressureBefore / 1e3 << " -> " << c.pressure / 1e3 << " kPa, Z " << c.coordinationBefore
-              << " -> " << c.coordination << (c.settled ? "" : " (p still changing at consolidation.restabilise_steps)")
+              << " -> " << c.coordination
+              << (c.settled || spec.consolidation.restabiliseChange == 0 ? "" : " (p still changing at consolidation.restabilise_steps)")
               << "\n";
   std::cout << spec.name << ": " << r.particles << " particles, e = " << c.voidRatio << ", p0 = " << c.pressure / 1e3
             << " kPa (friction " << c.frictionAtTargetDeg << "° at e0), Cu = " << r.byMass.cu << " by mass, "

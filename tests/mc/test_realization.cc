@@ -162,6 +162,16 @@ TEST(Realization, ImportedPacking_AsIsWithYoungsModulusKeepsThePositions) {
   EXPECT_GT(r.tests[0].result.csr, 0.5);
 }
 
+TEST(Realization, ImportedPacking_AsIsRunsAStatedNumberOfSteps) {
+  const CampaignSpec spec = parseCampaign(
+      "own.yaml", ownPacking("friction_deg: 12", "mode: as_is, restabilise_steps: 3000, restabilise_change: 0"));
+  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  run.advance(0);
+  const ConsolidationResult& c = run.result().consolidation;
+  EXPECT_EQ(c.steps, 3000u);
+  EXPECT_FALSE(c.settled);  // no criterion: the steps were stated
+}
+
 TEST(Realization, ImportedPacking_ReconsolidateReachesSigma0AndE0) {
   const CampaignSpec spec = parseCampaign("own.yaml", ownPacking("friction_deg: 12", "sigma0_kPa: 100, e0: 0.60"));
   RealizationRun run(spec, TaskKey{0, 0, 0, {}});
