@@ -293,16 +293,20 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
     << " recorded too), " << (t.fractionalNu ? "interpolated between cycles" : "whole cycles") << ", "
     << t.cyclesAfterFirst << " cycles after the first criterion, at most " << t.maxCycles << " cycles\n";
 
-  o << "  seeds:         each realization's random streams are seeded by a hash of (campaign seed " << spec.seed
-    << ", stream name, COV value, realization index),\n"
-    << "                 so rank count, order and edits of the COV list change no other realization; at COV "
-    << covText(s.cov.front()) << ", realization 0:";
-  for (const auto& [name, seed] : plan.exampleSeeds) {
-    char hex[32];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(seed));
-    o << " " << name << " " << hex;
+  if (!s.packings.empty()) {
+    o << "  seeds:         none drawn: realization r is packing file r (mod " << s.packings.size() << ")\n";
+  } else {
+    o << "  seeds:         each realization's random streams are seeded by a hash of (campaign seed " << spec.seed
+      << ", stream name, COV value, realization index),\n"
+      << "                 so rank count, order and edits of the COV list change no other realization; at COV "
+      << covText(s.cov.front()) << ", realization 0:";
+    for (const auto& [name, seed] : plan.exampleSeeds) {
+      char hex[32];
+      std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(seed));
+      o << " " << name << " " << hex;
+    }
+    o << "\n";
   }
-  o << "\n";
 
   o << "  outputs:       per-cycle q_max, q_min and p for every test";
   if (spec.outputs.historyPerCycle > 0) o << ", a history of " << spec.outputs.historyPerCycle << " points per cycle";
