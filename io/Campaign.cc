@@ -486,13 +486,13 @@ void readPackings(const MapReader& root, const LoadOptions& options, CampaignSpe
   } else if (const Node* n = m.value("packing")) {
     const std::string accepted = "a packing file, or a list of them (one sample each)";
     if (n->kind == Node::Kind::Scalar) {
-      files.push_back(besideCampaign(spec.sourcePath, n->scalar).string());
+      files.push_back(displayPath(besideCampaign(spec.sourcePath, n->scalar)));
     } else {
       const Node* list = m.list("packing", 100'000, accepted);
       for (const Node& item : list->items) {
         if (item.kind != Node::Kind::Scalar || item.scalar.empty())
           yaml::fail(m.document(), item.mark, m.keyPath("packing"), "has an item that is not a file name", accepted);
-        files.push_back(besideCampaign(spec.sourcePath, item.scalar).string());
+        files.push_back(displayPath(besideCampaign(spec.sourcePath, item.scalar)));
       }
       if (files.empty()) m.failAt("packing", "is an empty list", accepted);
     }
