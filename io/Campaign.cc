@@ -450,6 +450,7 @@ ImportedPacking describePacking(const std::string& path, PackingFormat format, c
   f.meanParticleVolume = 0;
   for (double r : p.radius) f.meanParticleVolume += 4.0 / 3.0 * M_PI * r * r * r / static_cast<double>(f.particles);
   f.wrapped = read.wrapped;
+  f.fingerprint = packingFingerprint(path);
   EngineSettings settings = engineSettings(spec);
   settings.particlesPerPart = 0;
   settings.threads = 1;
@@ -982,6 +983,12 @@ ConsolidationOptions consolidationOptions(const CampaignSpec& spec) {
   out.unbalancedTolerance = c.unbalancedTolerance;
   out.maxStrainPerStep = c.maxStrainPerStep;
   out.maxStepsPerStage = static_cast<std::uint64_t>(c.maxSteps);
+  return out;
+}
+
+std::string packingFingerprints(const CampaignSpec& spec) {
+  std::string out;
+  for (const ImportedPacking& f : spec.sample.packings) out += (out.empty() ? "" : ",") + f.fingerprint;
   return out;
 }
 

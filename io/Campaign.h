@@ -75,6 +75,7 @@ struct ImportedPacking {
   double minRadius = 0, meanParticleVolume = 0;  // [m], [m³]
   double maxOverlap = 0;                  // largest overlap / smaller radius [-]
   std::size_t wrapped = 0;                // centres wrapped into the cell
+  std::string fingerprint;                // of the file's bytes (packingFingerprint)
 };
 
 /// Above this largest overlap (of the smaller radius) an imported packing is refused: the grains'
@@ -329,6 +330,10 @@ RestabiliseOptions restabiliseOptions(const CampaignSpec& spec);
 /// caller sets `frequency` (and the engine's density) from CampaignPlan; `historyEvery` (steps) from
 /// outputs.history_per_cycle and the time step, both known only once a sample exists.
 CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa);
+
+/// The packing files' fingerprints, comma-separated in sample.packing's order ("" for generated samples):
+/// the store keeps them, and a resume with changed files is refused.
+std::string packingFingerprints(const CampaignSpec& spec);
 
 /// Every key path of schema 1 ("schema", "campaign.name", ...), in the order of README.md's table.
 std::vector<std::string> campaignKeyPaths();

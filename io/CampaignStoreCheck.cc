@@ -111,6 +111,13 @@ StoreState inspectStore(const CampaignSpec& spec) {
   if (text != spec.sourceText)
     badInput(store + ": the store of a different campaign (its '" + kCampaignYamlAttribute +
              "' differs from the text of " + spec.sourcePath + "); accepted: " + accepted);
+  // The same text can name packing files whose content changed: the store remembers their fingerprints.
+  std::string fingerprints;
+  readStringAttribute(file.get(), kPackingFingerprintsAttribute, fingerprints);
+  if (fingerprints != packingFingerprints(spec))
+    badInput(store + ": the packing files of campaign " + spec.sourcePath +
+             " are not the ones the store was made from (their fingerprints differ); accepted: the same files, or "
+             "another store (--output)");
   return StoreState::SameCampaign;
 }
 

@@ -15,6 +15,7 @@ enum class StoreState {
 
 /// The root attribute holding the campaign file's verbatim text.
 inline constexpr const char* kCampaignYamlAttribute = "campaign_yaml";
+inline constexpr const char* kPackingFingerprintsAttribute = "packing_fingerprints";  // sample.packing (absent: none)
 
 /// Throws sgf::Error(BadInput), naming the store and the campaign file, when the store path exists and
 /// is not an HDF5 file, is an HDF5 file without a string attribute campaign_yaml at its root, or holds

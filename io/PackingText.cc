@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -378,6 +379,23 @@ void writePacking(const std::string& path, const Packing& packing, PackingFormat
     case PackingFormat::Lammps: writeLammpsData(path, packing); break;
     default: writePackingText(path, packing); break;
   }
+}
+
+std::string packingFingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) badInput(path + ": cannot open packing file");
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buffer[i]);
+      h *= 0x100000001b3ull;
+    }
+    if (!in) break;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 double voidRatio(const Packing& p) {

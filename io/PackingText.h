@@ -68,6 +68,10 @@ Packing readYadeText(const std::string& path, const std::optional<Mat3>& cell = 
 void writeLammpsData(const std::string& path, const Packing& packing, double density = 2650);
 Packing readLammpsData(const std::string& path);
 
+/// A fingerprint of the file's bytes (FNV-1a, 64 bits, 16 hex digits): a store remembers its campaign's
+/// packings by it, so a resume refuses files that changed.
+std::string packingFingerprint(const std::string& path);
+
 /// Void ratio (V − ΣV_i)/ΣV_i of the packing, overlaps ignored [-].
 double voidRatio(const Packing& packing);
 /// The mass-weighted median diameter [m] (d50 as a sieve would measure it).

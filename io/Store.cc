@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 
+#include "CampaignStoreCheck.h"
 #include "Hdf5.h"
 
 namespace sgf {
@@ -468,6 +469,8 @@ void createStore(const std::string& path, const StoreCreateInfo& info) {
     putInt("realizations", L.realizations);
     putInt("parameters", static_cast<std::int64_t>(L.parameters));
     h5::writeStringAttribute(f, "campaign_type", info.campaignType);
+    if (!info.packingFingerprints.empty())
+      h5::writeStringAttribute(f, kPackingFingerprintsAttribute, info.packingFingerprints);
     std::string names;
     for (std::size_t i = 0; i < info.parameterNames.size(); ++i) {
       if (i) names += ',';

@@ -88,6 +88,7 @@ struct StoreCreateInfo {
   std::vector<std::vector<double>> covPerSieve;  // [L][S]
   std::vector<double> csa, sieveSize, targetPercentFiner;
   std::vector<StorePlanRow> rows;                // [T]
+  std::string packingFingerprints;               // sample.packing's files (packingFingerprints); "" = generated
 };
 
 /// The layout a campaign's store has.

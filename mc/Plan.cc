@@ -88,6 +88,7 @@ StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const FarmPlan& plan) 
   info.gitRevision = SGF_GIT_REVISION;
   info.nuCriterion = spec.test.nuCriterion;
   info.campaignType = toString(spec.type);
+  info.packingFingerprints = packingFingerprints(spec);
   for (const PointParameter& p : spec.pointParameters()) info.parameterNames.push_back(p.name);
   const std::size_t S = spec.material.sieveSize.size();
   for (const CovLevel& level : spec.sample.cov) {

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Your own samples through the farm (issue 18): the shipped packing and its LAMMPS export (written by
 # `triaxial --export-format lammps`) as a two-file sample.packing list, run on 2 ranks, kept as they
-# are. Checks that `check` names both formats, that both tests ran, and that the store holds e, p and
-# Z before and after for each sample. Usage: packing_farm_test.sh SGF_MC SOURCE_DIR MPIEXEC
+# are. Checks that `check` names both formats, that both tests ran, that the store holds e, p and
+# Z before and after for each sample, and that a resume refuses a packing file changed since. Usage: packing_farm_test.sh SGF_MC SOURCE_DIR MPIEXEC
 set -euo pipefail
 sgf=$1 src=$2 mpiexec=$3
 work=$(mktemp -d)
@@ -29,4 +29,14 @@ assert np.all(np.abs(c["pressure"][:] / 97.1e3 - 1) < 0.05), c["pressure"][:]
 assert c["pressure_before"].attrs["units"] in (b"Pa", "Pa")
 print("store before/after:", {k: c[k][:].tolist() for k in ["pressure_before", "pressure", "coordination"]})
 PY
+# A rerun with the same files resumes (nothing left to do); with a changed file it is refused, exit 2.
+"$mpiexec" -n 2 "$sgf" "$work/own.yaml" --no-summary
+echo "# edited" >> "$work/a.txt"
+set +e
+"$sgf" "$work/own.yaml" --no-summary 2> "$work/changed.txt"
+code=$?
+set -e
+cat "$work/changed.txt"
+test "$code" -eq 2
+grep -q "are not the ones the store was made from (their fingerprints differ)" "$work/changed.txt"
 echo "own packings through the farm: ok"
