@@ -13,7 +13,9 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <set>
 
+#include "CampaignStoreCheck.h"
 #include "Hdf5.h"
 
 namespace sgf {
@@ -90,6 +92,11 @@ const std::vector<Def>& schema() {
       {"/consolidation/friction_steps", Kind::I32, Dim::T, "-", "friction reductions"},
       {"/consolidation/re_servoed", Kind::I8, Dim::T, "-", "1 when the calibrated swap needed a re-servo to sigma0"},
       {"/consolidation/steps", Kind::U64, Dim::T, "steps", "DEM steps of the consolidation"},
+      {"/consolidation/coordination", Kind::F64, Dim::T, "-", "coordination number Z the tests start from"},
+      {"/consolidation/void_ratio_before", Kind::F64, Dim::T, "-", "e of the sample as it came (cloud or imported packing)"},
+      {"/consolidation/pressure_before", Kind::F64, Dim::T, "Pa", "p of the sample as it came, zero contact history"},
+      {"/consolidation/coordination_before", Kind::F64, Dim::T, "-", "Z of the sample as it came"},
+      {"/consolidation/as_is", Kind::I8, Dim::T, "-", "1: an imported packing kept as it is (consolidation.mode: as_is)"},
       // The tests.
       {"/tests/amplitude", Kind::F64, Dim::TC, "-", "CSA (strain control) or CSR (stress control) asked for"},
       {"/tests/frequency", Kind::F64, Dim::TC, "Hz", "loading frequency after time scaling"},
@@ -313,12 +320,22 @@ StoreInfo readInfo(hid_t file, const std::string& path) {
   return info;
 }
 
+// Datasets added to schema version 1 after stores were made with it (issue 18: the sample before and
+// after consolidation): a store without them opens, resumes without writing them and reads them as NaN.
+bool addedLater(const std::string& path) {
+  static const std::set<std::string> later = {"/consolidation/coordination", "/consolidation/void_ratio_before",
+                                              "/consolidation/pressure_before", "/consolidation/coordination_before",
+                                              "/consolidation/as_is"};
+  return later.count(path) > 0;
+}
+
 // Opens every dataset of the schema and checks its shape against the layout.
 std::map<std::string, h5::Id> openDatasets(hid_t file, const StoreInfo& info, const std::string& path) {
   std::map<std::string, h5::Id> out;
   for (const Def& d : schema()) {
-    if (H5Lexists(file, d.path, H5P_DEFAULT) <= 0 || H5Oexists_by_name(file, d.path, H5P_DEFAULT) <= 0)
-      badInput(path + ": not a complete sgf-mc store (no dataset " + d.path + ")");
+    const bool missing = H5Lexists(file, d.path, H5P_DEFAULT) <= 0 || H5Oexists_by_name(file, d.path, H5P_DEFAULT) <= 0;
+    if (missing && addedLater(d.path)) continue;
+    if (missing) badInput(path + ": not a complete sgf-mc store (no dataset " + d.path + ")");
     h5::Id ds = h5::dataset(h5::check(H5Dopen2(file, d.path, H5P_DEFAULT), std::string("open ") + d.path));
     if (h5::extent(ds.get()) != dims(d.dim, info.layout))
       badInput(path + ": dataset " + d.path + " does not have the shape its root attributes promise");
@@ -452,6 +469,8 @@ void createStore(const std::string& path, const StoreCreateInfo& info) {
     putInt("realizations", L.realizations);
     putInt("parameters", static_cast<std::int64_t>(L.parameters));
     h5::writeStringAttribute(f, "campaign_type", info.campaignType);
+    if (!info.packingFingerprints.empty())
+      h5::writeStringAttribute(f, kPackingFingerprintsAttribute, info.packingFingerprints);
     std::string names;
     for (std::size_t i = 0; i < info.parameterNames.size(); ++i) {
       if (i) names += ',';
@@ -540,6 +559,7 @@ struct StoreWriter::Impl {
 
   // Writes `count` consecutive elements of the dataset starting at the row `row` of its first dimension.
   void writeRow(const std::string& name, std::size_t row, const void* data) {
+    if (addedLater(name) && !datasets.count(name)) return;  // an older store, resumed
     const Def& d = def(name);
     const hid_t id = ds(name);
     std::vector<hsize_t> shape = dims(d.dim, info.layout);
@@ -673,6 +693,11 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
   m.put1("/consolidation/friction_steps", t, static_cast<std::int32_t>(c.frictionSteps));
   m.put1("/consolidation/re_servoed", t, static_cast<std::int8_t>(c.reServoed ? 1 : 0));
   m.put1("/consolidation/steps", t, static_cast<std::uint64_t>(c.steps));
+  m.put1("/consolidation/coordination", t, c.coordination);
+  m.put1("/consolidation/void_ratio_before", t, c.voidRatioBefore);
+  m.put1("/consolidation/pressure_before", t, c.pressureBefore);
+  m.put1("/consolidation/coordination_before", t, c.coordinationBefore);
+  m.put1("/consolidation/as_is", t, static_cast<std::int8_t>(c.asIs ? 1 : 0));
 
   // The tests, [C], and their cycles, [C][K]; tests not run keep NaN, and fail with the task.
   std::vector<double> amplitude(C, kNaN), frequency(C, kNaN), density(C, kNaN), nu(C, kNaN), nuP(C, kNaN),
@@ -861,7 +886,9 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   const StoreLayout& L = m.info.layout;
   if (t >= L.tasks) throw Error(ErrorKind::Runtime, m.path + ": task " + std::to_string(t) + " out of range");
   const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
-  const auto at = [&](const char* name, std::size_t i = 0) { return m.num(name).at(i); };
+  const auto at = [&](const char* name, std::size_t i = 0) {
+    return addedLater(name) && !m.datasets.count(name) ? std::nan("") : m.num(name).at(i);
+  };
   const auto row = [&](const char* name, std::size_t from, std::size_t n) {
     const std::vector<double>& v = m.num(name);
     return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from),
@@ -916,6 +943,11 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   c.frictionSteps = static_cast<int>(at("/consolidation/friction_steps", t));
   c.reServoed = at("/consolidation/re_servoed", t) != 0;
   c.steps = static_cast<std::uint64_t>(at("/consolidation/steps", t));
+  c.coordination = at("/consolidation/coordination", t);
+  c.voidRatioBefore = at("/consolidation/void_ratio_before", t);
+  c.pressureBefore = at("/consolidation/pressure_before", t);
+  c.coordinationBefore = at("/consolidation/coordination_before", t);
+  c.asIs = at("/consolidation/as_is", t) == 1;
 
   const auto testsRun = std::min(C, static_cast<std::size_t>(at("/tasks/tests_run", t)));
   for (std::size_t j = 0; j < testsRun; ++j) {

@@ -14,7 +14,7 @@ set(SGF_MC_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 sgf_unit_test(test_mc_plan SOURCES test_plan.cc LIBS sgf_mc_fake LABELS unit)
 
-sgf_unit_test(test_mc_store SOURCES test_store.cc LIBS sgf_mc_fake LABELS unit)
+sgf_unit_test(test_mc_store SOURCES test_store.cc LIBS sgf_mc_fake sgf_hdf5 LABELS unit)
 
 # Spawns sgf-mc-fake under mpiexec -n 1..3 (and the real sgf-mc for `status`).
 add_executable(test_mc_farm test_farm.cc)
@@ -50,6 +50,7 @@ set_tests_properties(test_mc_slurm_job PROPERTIES LABELS slurm SKIP_RETURN_CODE 
 
 # The real DEM task on small Ottawa F65 samples.
 sgf_unit_test(test_mc_realization SOURCES test_realization.cc LIBS sgf_mc LABELS unit)
+target_compile_definitions(test_mc_realization PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # `sgf-mc triaxial` on an unreachable e0: exit code 1 and a message naming e0 and the e reached.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unreachable_e0.yaml
@@ -98,3 +99,15 @@ add_test(NAME test_calibration_small_moves_to_the_calibrated_law
                  ${MPIEXEC_EXECUTABLE})
 set_tests_properties(test_calibration_small_moves_to_the_calibrated_law PROPERTIES LABELS regression TIMEOUT 1500
                      PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# The regression tier: a cyclic test on the shipped packing tests/data/packing-500.txt against
+# reference q_max per cycle and N_U, within the tolerance stated in the test (a few seconds).
+sgf_unit_test(test_mc_regression_packing SOURCES test_regression_packing.cc LIBS sgf_mc LABELS regression)
+target_compile_definitions(test_mc_regression_packing PRIVATE SGF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Your own samples through the farm: two packing files (sgf and LAMMPS) on 2 ranks, before/after in the store.
+add_test(NAME test_mc_packing_farm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packing_farm_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
+                 ${MPIEXEC_EXECUTABLE})
+set_tests_properties(test_mc_packing_farm PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+                     ENVIRONMENT "${SGF_MC_ROOT_ENV}")
