@@ -33,7 +33,7 @@ Action addCheckVerb(CLI::App& app) {
   auto* check =
       app.add_subcommand("check", "Validate a campaign file and print its plan; runs nothing, writes nothing");
   auto o = std::make_shared<Options>();
-  check->add_option("campaign", o->file, "campaign file (YAML, schema 1; README.md lists every key)")->required();
+  check->add_option("campaign", o->file, "campaign file (YAML, schema 1; io/campaign-reference.md lists every key)")->required();
   check->add_option("--output", o->output, "store path overriding campaign.output (relative to the working directory)");
   check->add_option("--packing", o->packing, "describe the campaign with this packing file as sample.packing");
   check->add_option("--packing-format", o->packingFormat, "format of --packing: auto (by content), sgf, yade or lammps")

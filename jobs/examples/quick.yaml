@@ -1,7 +1,7 @@
 # The small built-in example: `mpirun -n 2 build/sgf-mc jobs/examples/quick.yaml`.
 # Sized to finish in a few minutes on 2 cores once the farm exists (`sgf-mc check` prints the
 # estimate): 300 particles, 2 COV levels x 3 realizations = 6 samples, x 2 CSAs = 12 tests.
-# Every key not written here takes its default (README.md, "Campaign file reference").
+# Every key not written here takes its default (io/campaign-reference.md).
 schema: 1
 
 campaign:

@@ -440,9 +440,9 @@ TEST(CampaignStore, SameCampaignIsAcceptedAndUntouched) {
   }
 }
 
-// README.md's reference table is written by hand: it must list every key of the schema, and no other.
-TEST(Campaign, ReadmeTableListsEveryKey) {
-  const std::string readme = test::readText(SGF_SOURCE_DIR "/README.md");
+// io/campaign-reference.md's table is written by hand: it must list every key of the schema, and no other.
+TEST(Campaign, ReferenceTableListsEveryKey) {
+  const std::string readme = test::readText(SGF_SOURCE_DIR "/io/campaign-reference.md");
   const std::size_t begin = readme.find("<!-- campaign-reference -->");
   const std::size_t end = readme.find("<!-- /campaign-reference -->");
   ASSERT_NE(begin, std::string::npos);
@@ -456,13 +456,13 @@ TEST(Campaign, ReadmeTableListsEveryKey) {
       documented.insert(cell.substr(a + 1, cell.find('`', a + 1) - a - 1));
   }
   const std::vector<std::string> keys = campaignKeyPaths();
-  for (const std::string& key : keys) EXPECT_TRUE(documented.count(key)) << key << " is not in README.md";
+  for (const std::string& key : keys) EXPECT_TRUE(documented.count(key)) << key << " is not in io/campaign-reference.md";
   for (const std::string& key : documented)
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key << " is documented but not in the schema";
 }
 
-TEST(Campaign, ReadmeExampleIsValid) {
-  const std::string readme = test::readText(SGF_SOURCE_DIR "/README.md");
+TEST(Campaign, ReferenceExampleIsValid) {
+  const std::string readme = test::readText(SGF_SOURCE_DIR "/io/campaign-reference.md");
   const std::size_t section = readme.find("<!-- campaign-reference -->");
   const std::size_t begin = readme.find("```yaml\n", section) + 8;
   const std::size_t end = readme.find("```", begin);
