@@ -61,18 +61,32 @@ std::pair<double, double> welch(const std::vector<double>& a, const std::vector<
   return {d - t * se, d + t * se};
 }
 
-// The paired 95 % t interval of mean(a_s − b_s) over the samples s where both are finite, relative to
-// `scale`; the count of such pairs in `pairs`.
-std::pair<double, double> paired(const std::vector<double>& a, const std::vector<double>& b, double scale, int& pairs) {
-  std::vector<double> d;
+// Sample by sample: the mean of a_s − b_s over the samples s where both are finite, relative to the
+// mean of b over those samples, with its 95 % t interval (NaN below 2 pairs); the count in `pairs`.
+struct Paired {
+  double bias = kNaN, lo = kNaN, hi = kNaN;
+  int pairs = 0;
+};
+
+Paired paired(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> d, ref;
   for (std::size_t s = 0; s < a.size() && s < b.size(); ++s)
-    if (std::isfinite(a[s]) && std::isfinite(b[s])) d.push_back(a[s] - b[s]);
-  pairs = static_cast<int>(d.size());
-  if (d.size() < 2) return {kNaN, kNaN};
+    if (std::isfinite(a[s]) && std::isfinite(b[s])) {
+      d.push_back(a[s] - b[s]);
+      ref.push_back(b[s]);
+    }
+  Paired p;
+  p.pairs = static_cast<int>(d.size());
+  if (d.empty()) return p;
+  const double scale = mean(ref);
   const Summary sd = summarize(d);
+  p.bias = sd.mean / scale;
+  if (d.size() < 2) return p;
   const double half = gsl_cdf_tdist_Pinv(0.975, static_cast<double>(d.size() - 1)) * sd.sd /
                       std::sqrt(static_cast<double>(d.size()));
-  return {(sd.mean - half) / scale, (sd.mean + half) / scale};
+  p.lo = (sd.mean - half) / scale;
+  p.hi = (sd.mean + half) / scale;
+  return p;
 }
 
 std::string num(double x, int digits = 3) {
@@ -174,23 +188,30 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
         r.nuMean = mean(d.nu);
         r.nuLo = ci.lo;
         r.nuHi = ci.hi;
+        // The biases are paired, sample by sample over the samples both settings have: the same samples
+        // run at every setting, so their scatter cancels (and a partial store compares like with like).
         const double refMean = mean(ref.nu);
-        r.nuBias = (r.nuMean - refMean) / refMean;
+        const Paired nu = paired(d.nuOf, ref.nuOf);
+        r.nuBias = nu.bias;
+        r.pairs = nu.pairs;
+        r.nuPairedLo = nu.lo;
+        r.nuPairedHi = nu.hi;
         const auto [lo, hi] = welch(d.nu, ref.nu);
         r.nuBiasLo = lo / refMean;
         r.nuBiasHi = hi / refMean;
-        std::tie(r.nuPairedLo, r.nuPairedHi) = paired(d.nuOf, ref.nuOf, refMean, r.pairs);
         r.insideReferenceInterval = r.nuMean >= refCi.lo && r.nuMean <= refCi.hi;
         if (d.censored > 0 || ref.censored > 0) {
           // Censored tests are the long ones: a mean without them is biased low, so no bias is claimed.
           r.nuBias = r.nuBiasLo = r.nuBiasHi = r.nuPairedLo = r.nuPairedHi = kNaN;
           r.insideReferenceInterval = false;
         }
-        r.csrBias = (mean(d.csr) - mean(ref.csr)) / mean(ref.csr);
-        r.thetaBias = (mean(d.theta) - mean(ref.theta)) / mean(ref.theta);
-        int ignored = 0;
-        std::tie(r.csrPairedLo, r.csrPairedHi) = paired(d.csrOf, ref.csrOf, mean(ref.csr), ignored);
-        std::tie(r.thetaPairedLo, r.thetaPairedHi) = paired(d.thetaOf, ref.thetaOf, mean(ref.theta), ignored);
+        const Paired csr = paired(d.csrOf, ref.csrOf), theta = paired(d.thetaOf, ref.thetaOf);
+        r.csrBias = csr.bias;
+        r.csrPairedLo = csr.lo;
+        r.csrPairedHi = csr.hi;
+        r.thetaBias = theta.bias;
+        r.thetaPairedLo = theta.lo;
+        r.thetaPairedHi = theta.hi;
         const Summary refSummary = summarize(ref.nu);
         const double refSe = refSummary.n > 1 ? refSummary.sd / std::sqrt(static_cast<double>(refSummary.n)) / refMean : kNaN;
         r.tolerance = std::isfinite(refSe) ? std::max(0.05, refSe) : 0.05;

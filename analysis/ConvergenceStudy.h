@@ -31,12 +31,13 @@ struct ConvergenceRow {
   double wallSeconds = 0;         // mean wall time of one realization (consolidation and every CSA) [s]
   double particleSteps = 0;       // mean particles × steps of one realization: the cost, free of machine noise
   double nuMean = 0, nuLo = 0, nuHi = 0;          // over the liquefied tests, t interval
-  double nuBias = 0, nuBiasLo = 0, nuBiasHi = 0;  // (mean − reference mean)/reference mean, Welch interval;
+  double nuBias = 0, nuBiasLo = 0, nuBiasHi = 0;  // paired: mean of (N_U − reference N_U) over the common samples
+                                                  // over their reference mean; the Welch interval of the means;
                                                   // NaN when either has censored tests (their means are biased low)
   int pairs = 0;                                  // samples liquefied at this setting and the reference
   double nuPairedLo = 0, nuPairedHi = 0;          // paired 95 % t interval of the bias, relative
   bool insideReferenceInterval = false;
-  double csrBias = 0, thetaBias = 0;              // relative, against the reference
+  double csrBias = 0, thetaBias = 0;              // relative, paired, against the reference
   double csrPairedLo = 0, csrPairedHi = 0, thetaPairedLo = 0, thetaPairedHi = 0;
   double tolerance = 0;                           // max(5 %, the reference mean's relative standard error of N_U)
   bool acceptable = false;                        // |N_U|, |CSR| and |θ| bias all within the tolerance
