@@ -145,10 +145,18 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
   plan.stepsPerCycle = 0;
   for (double n : plan.csaStepsPerCycle) plan.stepsPerCycle += n / static_cast<double>(plan.csaStepsPerCycle.size());
   plan.maxCycles = static_cast<double>(t.maxCycles);
-  plan.typicalCycles = std::min(kTypicalCycles, plan.maxCycles);
   const double perCycle = static_cast<double>(plan.tests) * plan.particles * plan.stepsPerCycle;
+  // Σ over CSAs of steps per cycle × typical cycles, per sample.
+  double typicalSteps = 0;
+  plan.typicalCycles = 0;
+  for (std::size_t k = 0; k < t.csa.size(); ++k) {
+    const double cycles = std::min(typicalCyclesAt(t.csa[k]), plan.maxCycles);
+    typicalSteps += plan.csaStepsPerCycle[k] * cycles;
+    plan.typicalCycles += cycles / static_cast<double>(t.csa.size());
+  }
   plan.consolidationParticleSteps = static_cast<double>(plan.samples) * plan.particles * kConsolidationSteps;
-  plan.particleStepsTypical = perCycle * plan.typicalCycles + plan.consolidationParticleSteps;
+  plan.particleStepsTypical =
+      static_cast<double>(plan.samples) * plan.particles * typicalSteps + plan.consolidationParticleSteps;
   plan.particleStepsUpper = perCycle * plan.maxCycles + plan.consolidationParticleSteps;
   plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
   plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
@@ -328,13 +336,13 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
       << (n.particlesPerPart > 0 ? count(2.0 * static_cast<double>(n.particlesPerPart)) : std::string("never"))
       << " particles are not partitioned); one rank per core\n";
   }
-  o << "  rough cost:    time step " << num(plan.timeStep) << " s ("
+  o << "  cost:          time step " << num(plan.timeStep) << " s ("
     << (n.fixedTimeStep > 0 ? std::string("fixed")
                             : "c " + num(n.timeStepFactor) + ", r_min " + num(plan.minRadius * 1e3) + " mm")
     << "), " << count(plan.stepsPerCycle) << " steps per cycle" << (t.scaleEachCsa ? " (mean over the CSAs)" : "")
     << "\n";
-  o << "                 typical (" << num(plan.typicalCycles)
-    << " cycles per test): " << num(plan.particleStepsTypical, 2) << " particle-steps, about "
+  o << "                 typical (" << num(plan.typicalCycles, 2)
+    << " cycles per test on average, the calibrated law's): " << num(plan.particleStepsTypical, 2) << " particle-steps, about "
     << duration(plan.coreSecondsTypical) << " on one core";
   if (ranks > 1) o << ", " << duration(plan.coreSecondsTypical / ranks) << " on " << ranks << " ranks";
   o << "\n";

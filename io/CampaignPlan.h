@@ -2,13 +2,14 @@
 // The expanded plan of a campaign as `sgf-mc check` prints it: how many samples and tests, how their
 // seeds are made, and a rough cost. The farm's task list (issue 7) is built from the same spec.
 //
-// The cost is an estimate, checked against a measured run (issue 17: jobs/examples/paper-fraction-report/):
-// Δt from METHOD.md §3 at the smallest possible grain (half the finest sieve; within 0.1 % of the
-// drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps N × (steps per cycle ×
-// cycles per test × CSAs + the consolidation's steps), at a measured rate per core. "Typical" is 8
-// cycles per test, what the calibrated law ottawa_f65_leap runs on average over CSA 0.1–0.4 % at 100
-// and 200 kPa (N_U plus the cycle of the crossing); Table 1's law runs 5–12× more. The upper bound
-// runs every test to the cycle cap.
+// The cost is an estimate, checked against a measured run (issue 17: jobs/examples/paper-fraction-report/,
+// within 10 %): Δt from METHOD.md §3 at the smallest possible grain (half the finest sieve; within
+// 0.1 % of the drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps
+// N × (Σ over CSAs of steps per cycle × typical cycles + the consolidation's steps), at a measured rate
+// per core. The typical cycles of a test at CSA c are 1 + 6·(0.2 %/c)^1.1: the calibrated law
+// ottawa_f65_leap's N_U (14–16, 6–6.5 and 3.6–3.8 at 0.1, 0.2 and 0.4 % at 100 and 200 kPa) plus the cycle
+// of the crossing; Table 1's law runs 5–12× more. The upper bound runs every test to the cycle cap.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -19,8 +20,9 @@
 
 namespace sgf {
 
-inline constexpr double kParticleStepsPerCoreSecond = 6e6;
-inline constexpr double kTypicalCycles = 8;
+inline constexpr double kParticleStepsPerCoreSecond = 7e6;  // 7.4e6 measured over a whole paper-fraction run
+/// Typical cycles of a test at single-amplitude axial strain `csa` (0.002 = 0.2 %), before the cycle cap.
+inline double typicalCyclesAt(double csa) { return 1 + 6 * std::pow(0.002 / csa, 1.1); }
 inline constexpr double kConsolidationSteps = 7e4;  // per sample: 51,000–80,000 measured at 3000 and 8000 particles
 
 struct CampaignPlan {
@@ -45,7 +47,7 @@ struct CampaignPlan {
 
   double timeStep = 0;       // [s] at the largest CSA
   double stepsPerCycle = 0;  // mean over the CSAs (what a test costs per cycle on average)
-  double typicalCycles = 0, maxCycles = 0;
+  double typicalCycles = 0, maxCycles = 0;  // typical: the mean over the CSAs of typicalCyclesAt
   double consolidationParticleSteps = 0;  // of every sample together
   double particleStepsTypical = 0, particleStepsUpper = 0;  // consolidation included
   double coreSecondsTypical = 0, coreSecondsUpper = 0;

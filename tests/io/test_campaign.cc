@@ -324,10 +324,15 @@ TEST(CampaignPlan, CostMatchesMethodTable) {
   EXPECT_NEAR(y.stepsPerCycle, 27000, 400);
 
   EXPECT_EQ(p.tests, 30u);
-  EXPECT_DOUBLE_EQ(p.typicalCycles, 8);
+  // The calibrated law's cycles at 0.1, 0.2 and 0.4 %: 1 + 6·(0.2/c)^1.1 = 13.9, 7 and 3.8.
+  EXPECT_NEAR(p.typicalCycles, (typicalCyclesAt(0.001) + 7 + typicalCyclesAt(0.004)) / 3, 1e-12);
+  EXPECT_NEAR(typicalCyclesAt(0.001), 13.86, 0.01);
+  EXPECT_NEAR(p.particleStepsTypical,
+              10 * 3000 * p.stepsPerCycle * (typicalCyclesAt(0.001) + 7 + typicalCyclesAt(0.004)) + p.consolidationParticleSteps,
+              1e-6 * p.particleStepsTypical);  // one loading for every CSA at the paper's frequency
   EXPECT_DOUBLE_EQ(p.consolidationParticleSteps, 10 * 3000 * kConsolidationSteps);
   EXPECT_DOUBLE_EQ(p.particleStepsUpper, 30 * 3000 * p.stepsPerCycle * 200 + p.consolidationParticleSteps);
-  EXPECT_DOUBLE_EQ(p.coreSecondsTypical, p.particleStepsTypical / 6e6);
+  EXPECT_DOUBLE_EQ(p.coreSecondsTypical, p.particleStepsTypical / kParticleStepsPerCoreSecond);
   EXPECT_NEAR(p.d50, 0.199e-3, 0.002e-3);
   ASSERT_EQ(p.exampleSeeds.size(), 3u);
   EXPECT_EQ(p.exampleSeeds[0].first, "psd");
