@@ -449,7 +449,7 @@ TEST(GoodInput, CheckPrintsThePlanAndWritesNothing) {
   EXPECT_NE(r.out.find("8 samples x 3 CSAs (0.1, 0.2, 0.4 %) = 24 tests"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("campaign seed 7, stream name, COV value, realization index"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("demo.h5 (does not exist"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("rough"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("consolidation included"), std::string::npos) << r.out;
   EXPECT_EQ(test::snapshot(dir.path()), before);
 
   const test::RunResult j = test::run(dir.path(), "check campaign.yaml --json");
