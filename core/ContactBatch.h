@@ -116,6 +116,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     moment[0][m] = fx[m] * bx[m]; moment[1][m] = fx[m] * by[m]; moment[2][m] = fx[m] * bz[m];
     moment[3][m] = fy[m] * bx[m]; moment[4][m] = fy[m] * by[m]; moment[5][m] = fy[m] * bz[m];
     moment[6][m] = fz[m] * bx[m]; moment[7][m] = fz[m] * by[m]; moment[8][m] = fz[m] * bz[m];
+    // F_s × n = −n × F_s: the shear force's moment about each centre per unit arm.
     const double qx = fsy * nz - fsz * ny, qy = fsz * nx - fsx * nz, qz = fsx * ny - fsy * nx;
     tix[m] = ai * qx;
     tiy[m] = ai * qy;
