@@ -88,6 +88,12 @@ void Engine::setDensity(double density) {
   updateTimeStep();
 }
 
+void Engine::setTimeStepFactor(double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) badInput("the time-step factor must be positive and finite");
+  settings_.timeStepFactor = factor;
+  updateTimeStep();
+}
+
 void Engine::setContactParams(const ContactParams& law) {
   const bool track = ledgerStarted_ && forcesValid_;
   const double before = track ? elasticEnergy() : 0.0;

@@ -60,6 +60,8 @@ public:
   void setContactParams(const ContactParams& law);
   const ContactParams& contactParams() const { return law_; }
   void setDensity(double density);
+  /// c of the critical-step estimate; the time step follows (no effect under a fixed time step).
+  void setTimeStepFactor(double factor);
   void setDamping(double damping) { settings_.damping = damping; }
   const EngineSettings& settings() const { return settings_; }
   /// Threads for the pair loop and integrator of a partitioned scene; a one-part scene runs on one.

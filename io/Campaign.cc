@@ -59,7 +59,7 @@ const yaml::KeyIndex kSchema = {
       "mode", "restabilise_steps", "restabilise_change"}},
     {"test",
      {"csa_percent", "frequency_Hz", "time_scaling", "target_inertial_number", "scale_each_csa", "max_cycles", "cycles_after_first",
-      "delta_f", "p_ratio", "nu_criterion", "fractional_nu"}},
+      "delta_f", "p_ratio", "nu_criterion", "fractional_nu", "time_step_factor"}},
     {"numerics",
      {"density_kg_m3", "damping", "time_step_factor", "fixed_time_step_s", "skin_factor", "inertial_limit",
       "inertial_action", "particles_per_part", "threads"}},
@@ -581,6 +581,12 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
   t.nuCriterion =
       m.choice("nu_criterion", 0, {"delta", "p_ratio"}) == 0 ? NuCriterion::Degradation : NuCriterion::PressureRatio;
   t.fractionalNu = m.boolean("fractional_nu", true);
+  if (m.has("time_step_factor")) {
+    t.timeStepFactor = m.number("time_step_factor", numerics.timeStepFactor, kTimeStepFactorRange);
+    if (numerics.fixedTimeStep > 0)
+      m.failAt("time_step_factor", "has no effect with numerics.fixed_time_step_s > 0",
+               "numerics.fixed_time_step_s: 0, or no test.time_step_factor");
+  }
 
   if (t.timeScaling != TimeScaling::None && t.targetInertialNumber > numerics.inertialLimit)
     m.failAt("target_inertial_number",
@@ -671,6 +677,7 @@ std::vector<PointParameter> readPointParameters(const MapReader& m, const Campai
 
 double settingOf(const CampaignSpec& spec, const std::string& name) {
   if (name == "time_step_factor") return spec.numerics.timeStepFactor;
+  if (name == "test_time_step_factor") return testTimeStepFactor(spec);
   if (name == "target_inertial_number") return spec.test.targetInertialNumber;
   if (name == "particles") return static_cast<double>(spec.sample.particles);
   return spec.numerics.skinFactor;
@@ -701,13 +708,13 @@ void readConvergence(const MapReader& root, CampaignSpec& spec) {
     if (l.name == "particles" && spec.sample.cellPolicy == CellPolicy::FixedCell)
       q.failAt("name", "particles has no effect with sample.cell_policy: fixed_cell (N follows from the cell)",
                "sample.cell_policy: particles or fixed_cell_and_count, or another setting");
-    if (l.name == "time_step_factor" && spec.numerics.fixedTimeStep > 0)
-      q.failAt("name", "time_step_factor has no effect with numerics.fixed_time_step_s > 0",
+    if ((l.name == "time_step_factor" || l.name == "test_time_step_factor") && spec.numerics.fixedTimeStep > 0)
+      q.failAt("name", l.name + " has no effect with numerics.fixed_time_step_s > 0",
                "numerics.fixed_time_step_s: 0, or another setting");
     if (l.name == "target_inertial_number" && spec.test.timeScaling == TimeScaling::None)
       q.failAt("name", "target_inertial_number has no effect with test.time_scaling: none",
                "test.time_scaling: frequency or density, or another setting");
-    const Range range = l.name == "time_step_factor"         ? kTimeStepFactorRange
+    const Range range = l.name == "time_step_factor" || l.name == "test_time_step_factor" ? kTimeStepFactorRange
                         : l.name == "target_inertial_number" ? Range{0, 1, true, false, ""}
                         : l.name == "particles"              ? Range::closed(kMinParticles, kMaxParticles)
                                                              : Range{0, 2, true, false, ""};
@@ -952,6 +959,10 @@ EngineSettings engineSettings(const CampaignSpec& spec) {
   return s;
 }
 
+double testTimeStepFactor(const CampaignSpec& spec) {
+  return spec.test.timeStepFactor > 0 ? spec.test.timeStepFactor : spec.numerics.timeStepFactor;
+}
+
 int taskThreads(const CampaignSpec& spec) {
   return spec.numerics.threads > 0 ? static_cast<int>(spec.numerics.threads) : cpusAvailable();
 }
@@ -1066,6 +1077,7 @@ CampaignSpec withPoint(const CampaignSpec& spec, const std::vector<double>& valu
     else if (n == "shear_ratio") s.contact.shearRatio = v;
     else if (n == "damping") s.numerics.damping = v;
     else if (n == "time_step_factor") s.numerics.timeStepFactor = v;
+    else if (n == "test_time_step_factor") s.test.timeStepFactor = v;
     else if (n == "target_inertial_number") s.test.targetInertialNumber = v;
     else if (n == "particles") s.sample.particles = static_cast<std::int64_t>(v);
     else if (n == "skin_factor") s.numerics.skinFactor = v;

@@ -149,6 +149,7 @@ struct CyclicTestSpec {
   double pressureRatio = 0.05;            // p/p0 [-]
   NuCriterion nuCriterion = NuCriterion::Degradation;
   bool fractionalNu = true;               // N_U interpolated between cycles
+  double timeStepFactor = 0;              // c during the cyclic test [-]; 0 = numerics.time_step_factor
 };
 
 struct NumericsSpec {
@@ -219,9 +220,11 @@ struct CalibrateSpec {                    // campaign.type: calibrate (METHOD.md
 };
 
 /// The numerical settings an error-against-run-time study varies (campaign.type: convergence), as
-/// numerics.time_step_factor, test.target_inertial_number, sample.particles, numerics.skin_factor.
+/// numerics.time_step_factor, test.target_inertial_number, sample.particles, numerics.skin_factor and
+/// test.time_step_factor (c in the cyclic test only: every rung tests the same consolidated packing, so
+/// its bias pairs sample by sample). The store keeps a ladder's index into this list: append only.
 inline const std::vector<std::string> kConvergenceSettingNames = {"time_step_factor", "target_inertial_number",
-                                                                  "particles", "skin_factor"};
+                                                                  "particles", "skin_factor", "test_time_step_factor"};
 
 struct ConvergenceLadder {
   std::string name;                       // one of kConvergenceSettingNames
@@ -319,6 +322,8 @@ EngineSettings engineSettings(const CampaignSpec& spec);
 /// The threads a task of this campaign runs a partitioned sample on in this process: numerics.threads,
 /// or under auto the CPUs of the process's affinity mask (one-part samples always run on one).
 int taskThreads(const CampaignSpec& spec);
+/// c during the cyclic test: test.time_step_factor, or numerics.time_step_factor when it is not given.
+double testTimeStepFactor(const CampaignSpec& spec);
 /// The target PSD (sizes in m).
 ParticleSizeDistribution targetPsd(const CampaignSpec& spec);
 /// The sample generator's spec: policy, N, cell, e0, cloud, drawing, fines size.

@@ -129,7 +129,7 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
     // METHOD.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
     const double dt = spec.numerics.fixedTimeStep > 0
                           ? spec.numerics.fixedTimeStep
-                          : spec.numerics.timeStepFactor * r * std::sqrt(2 * r * rho / particleStiffness(law, r)) /
+                          : testTimeStepFactor(spec) * r * std::sqrt(2 * r * rho / particleStiffness(law, r)) /
                                 rotationalTimeStepDivisor(law);
     plan.csaFrequency.push_back(f);
     plan.csaDensity.push_back(rho);
@@ -154,7 +154,8 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
     typicalSteps += plan.csaStepsPerCycle[k] * cycles;
     plan.typicalCycles += cycles / static_cast<double>(t.csa.size());
   }
-  plan.consolidationParticleSteps = static_cast<double>(plan.samples) * plan.particles * kConsolidationSteps;
+  plan.consolidationSteps = consolidationStepsAt(spec.numerics);
+  plan.consolidationParticleSteps = static_cast<double>(plan.samples) * plan.particles * plan.consolidationSteps;
   plan.particleStepsTypical =
       static_cast<double>(plan.samples) * plan.particles * typicalSteps + plan.consolidationParticleSteps;
   plan.particleStepsUpper = perCycle * plan.maxCycles + plan.consolidationParticleSteps;
@@ -338,7 +339,10 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   }
   o << "  cost:          time step " << num(plan.timeStep) << " s ("
     << (n.fixedTimeStep > 0 ? std::string("fixed")
-                            : "c " + num(n.timeStepFactor) + ", r_min " + num(plan.minRadius * 1e3) + " mm")
+                            : "c " + num(testTimeStepFactor(spec)) +
+                                  (t.timeStepFactor > 0 ? " in the test, " + num(n.timeStepFactor) + " in the consolidation"
+                                                        : std::string()) +
+                                  ", r_min " + num(plan.minRadius * 1e3) + " mm")
     << "), " << count(plan.stepsPerCycle) << " steps per cycle" << (t.scaleEachCsa ? " (mean over the CSAs)" : "")
     << "\n";
   o << "                 typical (" << num(plan.typicalCycles, 2)
@@ -351,7 +355,7 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   if (ranks > 1) o << ", " << duration(plan.coreSecondsUpper / ranks) << " on " << ranks << " ranks";
   o << "\n";
   o << "                 (at " << num(kParticleStepsPerCoreSecond) << " particle-steps/s per core, measured; "
-    << "consolidation included, " << count(kConsolidationSteps) << " steps per sample)\n";
+    << "consolidation included, " << count(plan.consolidationSteps) << " steps per sample)\n";
   return o.str();
 }
 
@@ -433,7 +437,8 @@ std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
         {"delta_f", t.deltaF},
         {"p_ratio", t.pressureRatio},
         {"nu_criterion", toString(t.nuCriterion)},
-        {"fractional_nu", t.fractionalNu}}},
+        {"fractional_nu", t.fractionalNu},
+        {"time_step_factor", testTimeStepFactor(spec)}}},
       {"numerics",
        {{"density_kg_m3", n.density},
         {"damping", n.damping},

@@ -23,7 +23,11 @@ namespace sgf {
 inline constexpr double kParticleStepsPerCoreSecond = 7e6;  // 7.4e6 measured over a whole paper-fraction run
 /// Typical cycles of a test at single-amplitude axial strain `csa` (0.002 = 0.2 %), before the cycle cap.
 inline double typicalCyclesAt(double csa) { return 1 + 6 * std::pow(0.002 / csa, 1.1); }
-inline constexpr double kConsolidationSteps = 7e4;  // per sample: 51,000–80,000 measured at 3000 and 8000 particles
+inline constexpr double kConsolidationSteps = 7e4;  // per sample at c = 0.5: 51,000–80,000 measured at 3000 and 8000 particles
+/// Consolidation steps per sample: kConsolidationSteps at c = 0.5, as 1/c (measured from c = 0.25 to 0.8).
+inline double consolidationStepsAt(const NumericsSpec& n) {
+  return n.fixedTimeStep > 0 ? kConsolidationSteps : kConsolidationSteps * 0.5 / n.timeStepFactor;
+}
 
 struct CampaignPlan {
   std::size_t covLevels = 0, realizations = 0, samples = 0, csaCount = 0, tests = 0;
@@ -48,6 +52,7 @@ struct CampaignPlan {
   double timeStep = 0;       // [s] at the largest CSA
   double stepsPerCycle = 0;  // mean over the CSAs (what a test costs per cycle on average)
   double typicalCycles = 0, maxCycles = 0;  // typical: the mean over the CSAs of typicalCyclesAt
+  double consolidationSteps = 0;          // per sample
   double consolidationParticleSteps = 0;  // of every sample together
   double particleStepsTypical = 0, particleStepsUpper = 0;  // consolidation included
   double coreSecondsTypical = 0, coreSecondsUpper = 0;

@@ -158,6 +158,7 @@ void RealizationRun::startTest() {
   record.frequency = plan.csaFrequency.at(testIndex_);
   record.density = plan.csaDensity.at(testIndex_);
   if (record.density != engine_->settings().density) engine_->setDensity(record.density);
+  if (const double c = testTimeStepFactor(spec_); c != engine_->settings().timeStepFactor) engine_->setTimeStepFactor(c);
   CyclicTestOptions o = cyclicTestOptions(spec_, record.amplitude);
   o.frequency = record.frequency;
   o.grainDiameter = plan.d50;

@@ -125,6 +125,32 @@ TEST(Realization, CalibratedLawLiquefiesASmallSampleAt04PercentWithinItsBand) {
 }
 
 
+// test.time_step_factor changes c in the cyclic test only: the consolidation is the same to the bit, and a
+// cycle takes 1/c as many steps (what lets a convergence ladder on c pair its rungs sample by sample).
+TEST(Realization, TestTimeStepFactorChangesTheTestOnly) {
+  const auto spec = [](const std::string& testC) {
+    return parseCampaign("c.yaml", "schema: 1\ncampaign: {name: c, seed: 2}\nmaterial: {file: ottawa_f65}\n"
+                                   "sample: {cov: [0], realizations: 1, particles: 300}\ncontact: {file: ottawa_f65_leap}\n"
+                                   "consolidation: {sigma0_kPa: 100, e0: 0.62}\n"
+                                   "test: {csa_percent: [0.4], max_cycles: 1, cycles_after_first: 0" + testC + "}\n");
+  };
+  RealizationRun same(spec(""), TaskKey{0, 0, 0, {}});
+  RealizationRun half(spec(", time_step_factor: 0.25"), TaskKey{0, 0, 0, {}});
+  for (RealizationRun* run : {&same, &half})
+    while (!run->advance(50000)) {
+    }
+  const RealizationResult &a = same.result(), &b = half.result();
+  ASSERT_TRUE(a.failure.empty()) << a.failure;
+  ASSERT_TRUE(b.failure.empty()) << b.failure;
+  EXPECT_EQ(a.consolidation.steps, b.consolidation.steps);
+  EXPECT_EQ(a.consolidation.voidRatio, b.consolidation.voidRatio);
+  EXPECT_EQ(a.consolidation.pressure, b.consolidation.pressure);
+  const double ratio = static_cast<double>(b.tests.at(0).result.steps) / static_cast<double>(a.tests.at(0).result.steps);
+  EXPECT_NEAR(ratio, 2.0, 0.01);
+  // Same physics at half the step: the first cycle's peak deviator stress within 1 %.
+  EXPECT_NEAR(b.tests.at(0).result.cycles.at(0).qMax / a.tests.at(0).result.cycles.at(0).qMax, 1.0, 0.01);
+}
+
 // ---- the user's own samples (sample.packing, issue 18) ------------------------------------------------
 
 std::string ownPacking(const std::string& contact, const std::string& consolidation, const std::string& extra = "") {
