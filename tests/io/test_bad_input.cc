@@ -131,6 +131,12 @@ std::vector<BadCase> cases() {
   c.push_back({"UnstableTimeStepFactor",
                lines({"schema: 1", "numerics: {time_step_factor: 1}"}),
                {"numerics.time_step_factor: 1 is out of range; accepted: a number in (0, 0.85]"}});
+  c.push_back({"UnstableTestTimeStepFactor",
+               lines({"schema: 1", "test: {time_step_factor: 0.9}"}),
+               {"test.time_step_factor: 0.9 is out of range; accepted: a number in (0, 0.85]"}});
+  c.push_back({"TestTimeStepFactorWithAFixedStep",
+               lines({"schema: 1", "numerics: {fixed_time_step_s: 1.0e-3}", "test: {time_step_factor: 0.3}"}),
+               {"test.time_step_factor: has no effect with numerics.fixed_time_step_s > 0"}});
   c.push_back({"FixedCellTooLarge",
                lines({"schema: 1", "sample: {cell_policy: fixed_cell, cell_size_mm: 1000}"}),
                {"campaign.yaml:2:49: sample.cell_size_mm: holds about 217208717830 grains of Ottawa F65",
