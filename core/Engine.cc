@@ -304,14 +304,17 @@ double Engine::energyImbalance() const {
 }
 
 // 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
+// The damping work is summed per component (six sums, added at the end): one running sum would chain
+// six dependent additions per particle, and the loop ran at that chain's latency.
 void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums) {
   const double lambda = settings_.damping;
-  double kinetic = 0, damped = 0;
+  double kinetic = 0;
+  double damped[6] = {0, 0, 0, 0, 0, 0};
   const double halfDt = 0.5 * dt;
-  const auto damp = [lambda, dt, halfDt, &damped](double& vel, double f, double invM) {
+  const auto damp = [lambda, dt, halfDt](double& vel, double f, double invM, double& work) {
     const double fd = -std::copysign(lambda * std::abs(f), vel + halfDt * f * invM);
     const double next = vel + dt * (f + fd) * invM;
-    damped -= fd * 0.5 * (vel + next) * dt;
+    work -= fd * 0.5 * (vel + next) * dt;
     vel = next;
   };
   for (std::size_t i = lo; i < hi; ++i) {
@@ -321,16 +324,16 @@ void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSu
     Vec3& w = p_.omega[i];
     const Vec3& f = p_.force[i];
     const Vec3& t = p_.torque[i];
-    damp(v[0], f[0], invM);
-    damp(v[1], f[1], invM);
-    damp(v[2], f[2], invM);
-    damp(w[0], t[0], invI);
-    damp(w[1], t[1], invI);
-    damp(w[2], t[2], invI);
+    damp(v[0], f[0], invM, damped[0]);
+    damp(v[1], f[1], invM, damped[1]);
+    damp(v[2], f[2], invM, damped[2]);
+    damp(w[0], t[0], invI, damped[3]);
+    damp(w[1], t[1], invI, damped[4]);
+    damp(w[2], t[2], invI, damped[5]);
     kinetic += 0.5 * (m * v.squaredNorm() + inertia * w.squaredNorm());
   }
   sums.kinetic = kinetic;
-  sums.damped = damped;
+  sums.damped = ((damped[0] + damped[1]) + damped[2]) + ((damped[3] + damped[4]) + damped[5]);
 }
 
 // 2. Positions in the already deformed cell.
@@ -552,7 +555,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
 
   ContactBatch batch;  // on the stack: one per thread of a partitioned scene
   constexpr int kSize = ContactBatch::kSize;
-  std::int32_t slotOf[kSize], rowOf[kSize];
+  std::int32_t slotOf[kSize], rowOf[kSize], partnerOf[kSize];
   Vec3* fjOf[kSize];
   Vec3* tjOf[kSize];
 
@@ -600,10 +603,30 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
     }
   };
 
+  // The rest of a batch's inputs, once its touching pairs are known: loads without a data-dependent
+  // branch between them, so they overlap.
+  const auto gather = [&](int n) {
+    for (int m = 0; m < n; ++m) {
+      const std::int32_t i = rowOf[m], j = partnerOf[m], c = slotOf[m];
+      batch.ki[m] = k[i]; batch.kj[m] = k[j];
+      batch.vix[m] = v[i][0]; batch.viy[m] = v[i][1]; batch.viz[m] = v[i][2];
+      batch.vjx[m] = v[j][0]; batch.vjy[m] = v[j][1]; batch.vjz[m] = v[j][2];
+      batch.wix[m] = w[i][0]; batch.wiy[m] = w[i][1]; batch.wiz[m] = w[i][2];
+      batch.wjx[m] = w[j][0]; batch.wjy[m] = w[j][1]; batch.wjz[m] = w[j][2];
+      batch.sx[m] = shear[c][0]; batch.sy[m] = shear[c][1]; batch.sz[m] = shear[c][2];
+      if constexpr (Rolling) {
+        batch.mx[m] = rolling[c][0]; batch.my[m] = rolling[c][1]; batch.mz[m] = rolling[c][2];
+      }
+      if constexpr (Twisting) batch.mt[m] = twisting[c];
+    }
+  };
+
+  // Each candidate is written to the next batch slot and the slot is kept only if the pair touches:
+  // about half touch, in no pattern a branch predictor learns, so the append has no branch on it.
   int n = 0;
   for (std::size_t i = lo; i < hi; ++i) {
-    const Vec3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = r[i], ki = k[i];
+    const Vec3 xi = x[i];
+    const double ri = r[i];
     const std::int32_t end = rowStart[i + 1];
     for (std::int32_t c = rowStart[i]; c < end; ++c) {
       const std::int32_t j = partner[c];
@@ -622,38 +645,30 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       const double d2 = branch.squaredNorm();
       const double rj = r[j], reach = ri + rj;
       const bool touches = d2 < reach * reach;
-      if (!touches) {
-        if (active[c]) {
-          active[c] = 0;
-          shear[c].setZero();
-          if constexpr (Rolling) rolling[c].setZero();
-          if constexpr (Twisting) twisting[c] = 0;
-        }
-        continue;
+      if (active[c] & static_cast<std::uint8_t>(!touches)) {  // a contact opening: rare, so predicted
+        shear[c].setZero();
+        if constexpr (Rolling) rolling[c].setZero();
+        if constexpr (Twisting) twisting[c] = 0;
       }
-      active[c] = 1;
-      ++contacts;
+      active[c] = touches;
       slotOf[n] = c;
       rowOf[n] = static_cast<std::int32_t>(i);
+      partnerOf[n] = j;
       fjOf[n] = fj;
       tjOf[n] = tj;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;
-      batch.ri[n] = ri; batch.rj[n] = rj; batch.ki[n] = ki; batch.kj[n] = k[j];
-      batch.vix[n] = vi[0]; batch.viy[n] = vi[1]; batch.viz[n] = vi[2];
-      batch.vjx[n] = v[j][0]; batch.vjy[n] = v[j][1]; batch.vjz[n] = v[j][2];
-      batch.wix[n] = wi[0]; batch.wiy[n] = wi[1]; batch.wiz[n] = wi[2];
-      batch.wjx[n] = w[j][0]; batch.wjy[n] = w[j][1]; batch.wjz[n] = w[j][2];
-      batch.sx[n] = shear[c][0]; batch.sy[n] = shear[c][1]; batch.sz[n] = shear[c][2];
-      if constexpr (Rolling) {
-        batch.mx[n] = rolling[c][0]; batch.my[n] = rolling[c][1]; batch.mz[n] = rolling[c][2];
-      }
-      if constexpr (Twisting) batch.mt[n] = twisting[c];
-      if (++n == kSize) {
+      batch.ri[n] = ri; batch.rj[n] = rj;
+      n += touches;
+      if (n == kSize) {
+        contacts += static_cast<std::size_t>(n);
+        gather(n);
         flush(n);
         n = 0;
       }
     }
   }
+  contacts += static_cast<std::size_t>(n);
+  gather(n);
   flush(n);
   for (; open < hi; ++open) {
     force[open] += fi;

@@ -1,6 +1,7 @@
 // sgf-mc bench dem: the engine's throughput on a dense periodic packing under the cyclic test's
 // constant-volume loading (tests/bench/README.md explains how the numbers are compared).
 #include <sys/resource.h>
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -106,18 +107,42 @@ Engine preparePacking(const BenchOptions& o, double& setupSeconds) {
   return engine;
 }
 
-// FNV-1a of the whole saved state: equal hashes mean bit-identical runs (thread-count independence).
-std::string stateHash(const Engine& engine) {
-  std::ostringstream out;
-  engine.save(out);
+std::string fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
-  for (const char c : out.str()) {
+  for (const char c : bytes) {
     h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ull;
   }
   std::ostringstream hex;
   hex << std::hex << h;
   return hex.str();
+}
+
+// FNV-1a of the whole saved state: equal hashes mean bit-identical runs (thread-count independence).
+std::string stateHash(const Engine& engine) {
+  std::ostringstream out;
+  engine.save(out);
+  return fnv1a(out.str());
+}
+
+// Of the positions, velocities and contact histories alone: equal when only the order of a diagnostic
+// sum (the energy ledger, the stress moment) changed and the trajectory did not.
+std::string trajectoryHash(const Engine& engine) {
+  std::string bytes;
+  const auto add = [&bytes](const auto& v) {
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+  };
+  const Particles& p = engine.particles();
+  add(p.s); add(p.v); add(p.omega);
+  add(engine.contactList().shearForce); add(engine.contactList().rollingMoment);
+  return fnv1a(bytes);
+}
+
+// CPU time of this process: on a shared machine it is what the engine used, whoever else ran.
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 int runDemBench(const BenchOptions& o) {
@@ -145,6 +170,7 @@ int runDemBench(const BenchOptions& o) {
   const std::uint64_t buildsBefore = engine.contactList().builds;
   std::uint64_t contactSteps = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = processCpuSeconds();
   for (long k = 0; k < o.steps; ++k) {
     const double t = engine.time();
     const double rate = csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;  // ε̇_zz, compression +
@@ -156,6 +182,7 @@ int runDemBench(const BenchOptions& o) {
     contactSteps += engine.contactCount();
   }
   const double wall = seconds(t0, std::chrono::steady_clock::now());
+  const double cpu = processCpuSeconds() - cpu0;
   const double n = static_cast<double>(engine.particles().size());
 
   nlohmann::json j;
@@ -164,6 +191,8 @@ int runDemBench(const BenchOptions& o) {
   j["wall_s"] = wall;
   j["setup_s"] = setup;
   j["particle_steps_per_s"] = n * o.steps / wall;
+  j["cpu_s"] = cpu;
+  j["particle_steps_per_cpu_s"] = n * o.steps / cpu;
   j["steps_per_s"] = o.steps / wall;
   j["contacts_per_particle"] = engine.coordinationNumber();
   j["candidates_per_particle"] = engine.contactList().candidates() / n;
@@ -184,6 +213,7 @@ int runDemBench(const BenchOptions& o) {
   j["renumber"] = o.renumber;
   j["shuffle"] = o.shuffle;
   j["state_hash"] = stateHash(engine);
+  j["trajectory_hash"] = trajectoryHash(engine);
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
