@@ -8,8 +8,10 @@
 // Lane by lane this is the same IEEE arithmetic as the scalar law, in the same order (no contraction,
 // no reassociation; the caps are selects of values computed either way), so the trajectory is
 // bit-identical to the scalar loop it replaced (tests/core/test_contact_batch.cc checks it pair by pair).
-// The engine gathers the inputs, calls evaluate(), and adds the outputs to the particles in candidate
-// order, which fixes every sum.
+// The engine writes the geometry and the histories into the batch, points it at its particle arrays
+// (the law reads velocities and springs from them by index: copying them into the batch cost more than
+// the law's own arithmetic), calls evaluate(), and adds the outputs to the particles in candidate order,
+// which fixes every sum.
 #include <cmath>
 #include <cstdint>
 
@@ -19,12 +21,16 @@ namespace sgf {
 
 struct ContactBatch {
   static constexpr int kSize = 64;
-  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², radii, particle springs, velocities,
-  // angular velocities, and the stored shear force and rolling and twisting moments.
+  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², radii, and the stored shear force and
+  // rolling and twisting moments.
   double bx[kSize], by[kSize], bz[kSize], d2[kSize];
-  double ri[kSize], rj[kSize], ki[kSize], kj[kSize];
-  double vix[kSize], viy[kSize], viz[kSize], vjx[kSize], vjy[kSize], vjz[kSize];
-  double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
+  double ri[kSize], rj[kSize];
+  // The two particles of each pair, and the particle arrays the law reads their springs, velocities and
+  // angular velocities from (x, y, z interleaved): read in place, not copied into the batch.
+  std::int32_t ii[kSize], jj[kSize];
+  const double* k = nullptr;
+  const double* v = nullptr;
+  const double* w = nullptr;
   double sx[kSize], sy[kSize], sz[kSize];     // shear force in, then out
   double mx[kSize], my[kSize], mz[kSize];     // rolling moment in, then out
   double mt[kSize];                           // twisting moment in, then out
@@ -81,23 +87,29 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
 #pragma GCC ivdep
 #endif
   for (int m = 0; m < n; ++m) {
+    const std::int32_t i = ii[m], j = jj[m];
+    const double ki_ = k[i], kj_ = k[j];
+    const double vix_ = v[3 * i], viy_ = v[3 * i + 1], viz_ = v[3 * i + 2];
+    const double vjx_ = v[3 * j], vjy_ = v[3 * j + 1], vjz_ = v[3 * j + 2];
+    const double wix_ = w[3 * i], wiy_ = w[3 * i + 1], wiz_ = w[3 * i + 2];
+    const double wjx_ = w[3 * j], wjy_ = w[3 * j + 1], wjz_ = w[3 * j + 2];
     const double dist = std::sqrt(d2[m]);
     const double nx = bx[m] / dist, ny = by[m] / dist, nz = bz[m] / dist;
     const double reach = ri[m] + rj[m];
     const double overlap = reach - dist;
-    const double kn = sf * ki[m] * kj[m] / (ki[m] + kj[m]);
+    const double kn = sf * ki_ * kj_ / (ki_ + kj_);
     const double fn = kn * overlap;
     const double ai = ri[m] - 0.5 * overlap, aj = rj[m] - 0.5 * overlap;
 
     // Relative velocity of j's material point against i's at the contact point.
-    const double ax = aj * wjx[m] + ai * wix[m], ay = aj * wjy[m] + ai * wiy[m], az = aj * wjz[m] + ai * wiz[m];
+    const double ax = aj * wjx_ + ai * wix_, ay = aj * wjy_ + ai * wiy_, az = aj * wjz_ + ai * wiz_;
     // L·l, the flow's share, summed as Eigen's matrix-vector product sums it.
     const double lbx = g[0] * bx[m] + g[1] * by[m] + g[2] * bz[m];
     const double lby = g[3] * bx[m] + g[4] * by[m] + g[5] * bz[m];
     const double lbz = g[6] * bx[m] + g[7] * by[m] + g[8] * bz[m];
-    const double vcx = vjx[m] - vix[m] + lbx - (ay * nz - az * ny);
-    const double vcy = vjy[m] - viy[m] + lby - (az * nx - ax * nz);
-    const double vcz = vjz[m] - viz[m] + lbz - (ax * ny - ay * nx);
+    const double vcx = vjx_ - vix_ + lbx - (ay * nz - az * ny);
+    const double vcy = vjy_ - viy_ + lby - (az * nx - ax * nz);
+    const double vcz = vjz_ - viz_ + lbz - (ax * ny - ay * nx);
     const double vn = vcx * nx + vcy * ny + vcz * nz;
     const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
     const double kt = ups * kn;
@@ -126,7 +138,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     tjz[m] = aj * qz;
 
     if constexpr (Rolling || Twisting) {
-      const double wrx = wjx[m] - wix[m], wry = wjy[m] - wiy[m], wrz = wjz[m] - wiz[m];
+      const double wrx = wjx_ - wix_, wry = wjy_ - wiy_, wrz = wjz_ - wiz_;
       const double rmin = rj[m] < ri[m] ? rj[m] : ri[m];  // std::min(ri, rj)
       const double capArm = fn * rmin;
       if constexpr (Rolling) {

@@ -555,7 +555,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
 
   ContactBatch batch;  // on the stack: one per thread of a partitioned scene
   constexpr int kSize = ContactBatch::kSize;
-  std::int32_t slotOf[kSize], rowOf[kSize], partnerOf[kSize];
+  std::int32_t slotOf[kSize];
   Vec3* fjOf[kSize];
   Vec3* tjOf[kSize];
 
@@ -570,7 +570,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   const auto flush = [&](int n) {
     evaluateBatch<Rolling, Twisting>(batch, n, law, dt, l);
     for (int m = 0; m < n; ++m) {
-      const auto i = static_cast<std::size_t>(rowOf[m]);
+      const auto i = static_cast<std::size_t>(batch.ii[m]);
       for (; open < i; ++open) {
         force[open] += fi;
         torque[open] += ti;
@@ -605,14 +605,13 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
 
   // The rest of a batch's inputs, once its touching pairs are known: loads without a data-dependent
   // branch between them, so they overlap.
+  batch.k = k;
+  batch.v = v->data();
+  batch.w = w->data();
+  // The histories of a batch's pairs, once its touching pairs are known.
   const auto gather = [&](int n) {
     for (int m = 0; m < n; ++m) {
-      const std::int32_t i = rowOf[m], j = partnerOf[m], c = slotOf[m];
-      batch.ki[m] = k[i]; batch.kj[m] = k[j];
-      batch.vix[m] = v[i][0]; batch.viy[m] = v[i][1]; batch.viz[m] = v[i][2];
-      batch.vjx[m] = v[j][0]; batch.vjy[m] = v[j][1]; batch.vjz[m] = v[j][2];
-      batch.wix[m] = w[i][0]; batch.wiy[m] = w[i][1]; batch.wiz[m] = w[i][2];
-      batch.wjx[m] = w[j][0]; batch.wjy[m] = w[j][1]; batch.wjz[m] = w[j][2];
+      const std::int32_t c = slotOf[m];
       batch.sx[m] = shear[c][0]; batch.sy[m] = shear[c][1]; batch.sz[m] = shear[c][2];
       if constexpr (Rolling) {
         batch.mx[m] = rolling[c][0]; batch.my[m] = rolling[c][1]; batch.mz[m] = rolling[c][2];
@@ -652,8 +651,8 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       }
       active[c] = touches;
       slotOf[n] = c;
-      rowOf[n] = static_cast<std::int32_t>(i);
-      partnerOf[n] = j;
+      batch.ii[n] = static_cast<std::int32_t>(i);
+      batch.jj[n] = j;
       fjOf[n] = fj;
       tjOf[n] = tj;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;

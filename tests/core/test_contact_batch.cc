@@ -65,13 +65,29 @@ PairOutput reference(const PairInput& in, const CundallStrackConstants& law, dou
   return out;
 }
 
-void load(ContactBatch& b, int m, const PairInput& in) {
+// The particle arrays of a batch: pair m joins particles 2m and 2m + 1, and the law reads their springs,
+// velocities and angular velocities from these arrays, as the engine's pair loop hands it its own.
+struct ParticleArrays {
+  std::vector<double> k, v, w;
+  explicit ParticleArrays(int n) : k(2 * n), v(6 * n), w(6 * n) {}
+};
+
+void load(ContactBatch& b, ParticleArrays& a, int m, const PairInput& in) {
   b.bx[m] = in.branch[0]; b.by[m] = in.branch[1]; b.bz[m] = in.branch[2]; b.d2[m] = in.branch.squaredNorm();
-  b.ri[m] = in.ri; b.rj[m] = in.rj; b.ki[m] = in.ki; b.kj[m] = in.kj;
-  b.vix[m] = in.vi[0]; b.viy[m] = in.vi[1]; b.viz[m] = in.vi[2];
-  b.vjx[m] = in.vj[0]; b.vjy[m] = in.vj[1]; b.vjz[m] = in.vj[2];
-  b.wix[m] = in.wi[0]; b.wiy[m] = in.wi[1]; b.wiz[m] = in.wi[2];
-  b.wjx[m] = in.wj[0]; b.wjy[m] = in.wj[1]; b.wjz[m] = in.wj[2];
+  b.ri[m] = in.ri; b.rj[m] = in.rj;
+  b.ii[m] = 2 * m;
+  b.jj[m] = 2 * m + 1;
+  a.k[2 * m] = in.ki;
+  a.k[2 * m + 1] = in.kj;
+  for (int d = 0; d < 3; ++d) {
+    a.v[6 * m + d] = in.vi[d];
+    a.v[6 * m + 3 + d] = in.vj[d];
+    a.w[6 * m + d] = in.wi[d];
+    a.w[6 * m + 3 + d] = in.wj[d];
+  }
+  b.k = a.k.data();
+  b.v = a.v.data();
+  b.w = a.w.data();
   b.sx[m] = in.shear[0]; b.sy[m] = in.shear[1]; b.sz[m] = in.shear[2];
   b.mx[m] = in.rolling[0]; b.my[m] = in.rolling[1]; b.mz[m] = in.rolling[2];
   b.mt[m] = in.twisting;
@@ -143,7 +159,8 @@ void expectBitIdentical(Evaluate evaluate) {
     // Batches of several fills (and a partial last one), so no lane remainder is special.
     const int n = static_cast<int>(std::min<std::size_t>(ContactBatch::kSize - batch % 5, pairs.size() - start));
     ContactBatch b;
-    for (int m = 0; m < n; ++m) load(b, m, pairs[start + m]);
+    ParticleArrays arrays(n);
+    for (int m = 0; m < n; ++m) load(b, arrays, m, pairs[start + m]);
     evaluate(b, n, law, dt, l);
     for (int m = 0; m < n; ++m) {
       const PairOutput r = reference(pairs[start + m], law, dt, l);
