@@ -20,6 +20,45 @@ namespace sgf {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// The elementwise loops (the batched law, the damped velocity update) compiled twice, for AVX2 (four
+// doubles per instruction) and for the x86-64 baseline (two), picked at load time by the CPU. Both are
+// the same IEEE operations lane by lane, so the choice changes the speed and never a bit of the result.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SGF_BATCH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SGF_BATCH_CLONES
+#endif
+
+// Arrays of Vec3 read as x, y, z interleaved doubles (the batched law and the velocity update do).
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+double* flat(std::vector<Vec3>& a, std::size_t i) { return reinterpret_cast<double*>(a.data() + i); }
+
+// v += Δt·(f + F_d)/m per component, F_d = −λ·|f|·sign(v + Δt/2·f/m), over n components; returns the
+// work the damping took, −Σ F_d·(v + v')/2, as four partial sums in a fixed order (the same sums on
+// either instruction set).
+SGF_BATCH_CLONES double dampedUpdate(double* __restrict vel, const double* __restrict f,
+                                     const double* __restrict invM, std::size_t n, double lambda, double dt) {
+  const double halfDt = 0.5 * dt;
+  double work[4] = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4)
+    for (std::size_t l = 0; l < 4; ++l) {
+      const double v0 = vel[k + l], fk = f[k + l], im = invM[k + l];
+      const double fd = -std::copysign(lambda * std::abs(fk), v0 + halfDt * fk * im);
+      const double next = v0 + dt * (fk + fd) * im;
+      work[l] -= fd * (v0 + next);
+      vel[k + l] = next;
+    }
+  for (; k < n; ++k) {
+    const double v0 = vel[k], fk = f[k], im = invM[k];
+    const double fd = -std::copysign(lambda * std::abs(fk), v0 + halfDt * fk * im);
+    const double next = v0 + dt * (fk + fd) * im;
+    work[0] -= fd * (v0 + next);
+    vel[k] = next;
+  }
+  return ((work[0] + work[1]) + (work[2] + work[3])) * halfDt;
+}
 }  // namespace
 
 Engine::Engine(const PeriodicCell& cell, const EngineSettings& settings, const ContactParams& law)
@@ -304,36 +343,17 @@ double Engine::energyImbalance() const {
 }
 
 // 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
-// The damping work is summed per component (six sums, added at the end): one running sum would chain
-// six dependent additions per particle, and the loop ran at that chain's latency.
+// One elementwise loop over the components (vectorised), then the kinetic energy in particle order.
 void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums) {
   const double lambda = settings_.damping;
+  const std::size_t n = 3 * (hi - lo);
+  const double damped = dampedUpdate(flat(p_.v, lo), flat(p_.force, lo), flat(p_.inverseMass, lo), n, lambda, dt) +
+                        dampedUpdate(flat(p_.omega, lo), flat(p_.torque, lo), flat(p_.inverseInertia, lo), n, lambda, dt);
   double kinetic = 0;
-  double damped[6] = {0, 0, 0, 0, 0, 0};
-  const double halfDt = 0.5 * dt;
-  const auto damp = [lambda, dt, halfDt](double& vel, double f, double invM, double& work) {
-    const double fd = -std::copysign(lambda * std::abs(f), vel + halfDt * f * invM);
-    const double next = vel + dt * (f + fd) * invM;
-    work -= fd * 0.5 * (vel + next) * dt;
-    vel = next;
-  };
-  for (std::size_t i = lo; i < hi; ++i) {
-    const double m = p_.mass[i], inertia = p_.inertia[i];
-    const double invM = p_.inverseMass[i], invI = p_.inverseInertia[i];
-    Vec3& v = p_.v[i];
-    Vec3& w = p_.omega[i];
-    const Vec3& f = p_.force[i];
-    const Vec3& t = p_.torque[i];
-    damp(v[0], f[0], invM, damped[0]);
-    damp(v[1], f[1], invM, damped[1]);
-    damp(v[2], f[2], invM, damped[2]);
-    damp(w[0], t[0], invI, damped[3]);
-    damp(w[1], t[1], invI, damped[4]);
-    damp(w[2], t[2], invI, damped[5]);
-    kinetic += 0.5 * (m * v.squaredNorm() + inertia * w.squaredNorm());
-  }
+  for (std::size_t i = lo; i < hi; ++i)
+    kinetic += 0.5 * (p_.mass[i] * p_.v[i].squaredNorm() + p_.inertia[i] * p_.omega[i].squaredNorm());
   sums.kinetic = kinetic;
-  sums.damped = ((damped[0] + damped[1]) + damped[2]) + ((damped[3] + damped[4]) + damped[5]);
+  sums.damped = damped;
 }
 
 // 2. Positions in the already deformed cell.
@@ -490,14 +510,6 @@ void Engine::gatherCutContacts(std::size_t part) {
 }
 
 namespace {
-// The batched law compiled twice, for AVX2 (four pairs per instruction) and for the x86-64 baseline
-// (two), picked at load time by the CPU. Both are the same IEEE operations lane by lane, so the choice
-// changes the speed and never a bit of the result.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SGF_BATCH_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define SGF_BATCH_CLONES
-#endif
 SGF_BATCH_CLONES void evaluateRolling(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
                                       const Mat3& l) {
   b.evaluate<true, false>(n, law, dt, l);

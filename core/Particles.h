@@ -23,15 +23,16 @@ struct Particles {
   std::vector<double> stiffness;    // per-particle spring k_i [N/m] of the contact law (METHOD.md §2)
   // Derived from mass and inertia (refreshInverse), so the integrator multiplies instead of dividing;
   // 1/m is the same double wherever it is computed, so the trajectory is bit-identical either way.
-  std::vector<double> inverseMass, inverseInertia;
+  // One per component, so the velocity update is one elementwise loop over v (or ω) and these.
+  std::vector<Vec3> inverseMass, inverseInertia;
 
   std::size_t size() const { return radius.size(); }
 
   /// Reorders every array so that new index k holds the particle at old index order[k].
   void permute(const std::vector<std::size_t>& order);
   void refreshInverse(std::size_t i) {
-    inverseMass[i] = 1.0 / mass[i];
-    inverseInertia[i] = 1.0 / inertia[i];
+    inverseMass[i] = Vec3::Constant(1.0 / mass[i]);
+    inverseInertia[i] = Vec3::Constant(1.0 / inertia[i]);
   }
 
   void resize(std::size_t n) {
