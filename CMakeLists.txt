@@ -12,7 +12,7 @@ include(CompilerOptions)
 include(Dependencies)
 include(GitRevision)
 
-# Dependency direction (DESIGN.md): core <- io <- mc, analysis reads the store through io.
+# Dependency direction (README.md, "Folders"): core <- io <- mc, analysis reads the store through io.
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(analysis)

@@ -1,5 +1,5 @@
 #pragma once
-// The analysis stage (METHOD.md §1 and §6, issue 8): a campaign store reduced to what the paper reports
+// The analysis stage (analysis/README.md §1–§6): a campaign store reduced to what the paper reports
 // and what a reliability engineer feeds into a Monte Carlo model.
 //   - per COV level, the samples (the paper's Table 3): COV_t of the generated curves, Cu, fines, N;
 //   - per (COV, CSA), N_U (Table 4) and θ (Table 5) with their spread, shape and normality tests;

@@ -1,5 +1,5 @@
 #pragma once
-// Error against run time (issue 6, campaign.type: convergence). A DEM test is chaotic: any change of a
+// Error against run time (analysis/README.md §9, campaign.type: convergence). A DEM test is chaotic: any change of a
 // setting gives another realization, so every setting runs on the same `seeds` samples and is compared
 // by its ensemble mean. Per setting of each ladder (one at a time, the others at the campaign's own
 // values) and per CSA: the wall time of a realization, mean N_U with its 95 % t interval, the bias of

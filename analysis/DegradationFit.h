@@ -1,5 +1,5 @@
 #pragma once
-// Fit of the Allotey–El Naggar shape θ to a test's per-cycle degradation δ_N (METHOD.md §6), and the
+// Fit of the Allotey–El Naggar shape θ to a test's per-cycle degradation δ_N (analysis/README.md §4), and the
 // Idriss alternative δ = N^(−t). Points past N_U (D > 1) are kept: the model holds δ = δ_f there.
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Soil fatigue models of METHOD.md §6.
+// Soil fatigue models (analysis/README.md §3 and §4).
 //   Allotey–El Naggar degradation:  δ(D) = 1 + (δ_f − 1)·[1 − (1 − D)^θ]^(1/θ),  D = N/N_U ∈ [0, 1]
 //   failure (fatigue) line:         CSR = S1 − k_s·log10(N_U)
 namespace sgf {

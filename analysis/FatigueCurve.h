@@ -1,5 +1,5 @@
 #pragma once
-// The failure (fatigue) line CSR = S1 − k_s·log10(N_U) by least squares (METHOD.md §6), with
+// The failure (fatigue) line CSR = S1 − k_s·log10(N_U) by least squares (analysis/README.md §3), with
 // confidence intervals from the t distribution (GSL).
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Histograms of Monte Carlo samples (METHOD.md §6: histograms of N_U and θ per COV level and CSA),
+// Histograms of Monte Carlo samples (analysis/README.md §5: histograms of N_U and θ per COV level and CSA),
 // counted with gsl_histogram.
 //
 // Bin rule (BinRule::Auto): Freedman–Diaconis, width h = 2·IQR·n^(−1/3) and ⌈(max − min)/h⌉ bins,

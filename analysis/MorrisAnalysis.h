@@ -1,5 +1,5 @@
 #pragma once
-// Morris indices from a design's outputs (METHOD.md §7), as SALib's morris.analyze: per trajectory step
+// Morris indices from a design's outputs (analysis/README.md §7), as SALib's morris.analyze: per trajectory step
 // the elementary effect EE = (y(step) − y(step−1)) / (sign·Δ), sign the direction the changed parameter
 // moved, so EE estimates ∂y/∂u with u the unit-cube (normalised) coordinate: μ, μ* are in output units per
 // unit of normalised range, i.e. per (hi − lo) of a linear parameter and per ln(hi/lo) of a log-scaled one.

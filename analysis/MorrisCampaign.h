@@ -1,5 +1,5 @@
 #pragma once
-// A Morris campaign (METHOD.md §7, campaign.type: morris) between its spec and its store: the design
+// A Morris campaign (analysis/README.md §7, campaign.type: morris) between its spec and its store: the design
 // its plan runs, and the elementary-effects analysis of its results.
 //
 // The plan: task = point·seeds + seed. Every point is tested on the same `seeds` samples (the same

@@ -1,5 +1,5 @@
 #pragma once
-// Morris elementary-effects design (METHOD.md §7; Morris 1991, Campolongo et al. 2007), following
+// Morris elementary-effects design (analysis/README.md §7; Morris 1991, Campolongo et al. 2007), following
 // SALib's conventions so that a design and its indices can be compared with SALib's: l levels on the
 // unit cube {0, 1/(l−1), ..., 1}, jump Δ = l/(2(l−1)), start points x* on the grid with x* + Δ ≤ 1,
 // random ±Δ directions and a random order of the parameters, through Morris's

@@ -1,5 +1,5 @@
 #pragma once
-// Normality tests with p-values, for METHOD.md §6's check that the fatigue parameters are *not*
+// Normality tests with p-values, for analysis/README.md §5's check that the fatigue parameters are *not*
 // normally distributed even for Gaussian PSD noise: Shapiro–Wilk (the most powerful omnibus test for
 // small samples), Anderson–Darling (weights the tails) and Jarque–Bera (moment-based, asymptotic),
 // each on the raw values and on their logarithms (log-normality).

@@ -1,5 +1,5 @@
 #pragma once
-// Automatic calibration of contact parameters against measured cycles to liquefaction (METHOD.md §8):
+// Automatic calibration of contact parameters against measured cycles to liquefaction (analysis/README.md §8):
 // Nelder–Mead (GSL nmsimplex2) on the objective
 //     F = Σ_j w_j (ln N_U,j − ln N*_j)²  +  Σ_j c_j ((CSR_j − CSR*_j)/CSR*_j)²
 // over the free parameters, each mapped from its bounds [lo, hi] (optionally log-scaled) to an unbounded

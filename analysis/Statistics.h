@@ -1,5 +1,5 @@
 #pragma once
-// Descriptive statistics of a Monte Carlo sample (METHOD.md §6: mean, COV, range, skewness, kurtosis,
+// Descriptive statistics of a Monte Carlo sample (analysis/README.md §2: mean, COV, range, skewness, kurtosis,
 // log-normal fits of N_U and θ), confidence intervals (t distribution, percentile bootstrap), and a
 // Kaplan–Meier estimate for samples with right-censored values (tests that reached the cycle cap
 // without liquefying: their N_U is only known to exceed the cap, so averaging the cap in would bias

@@ -1,5 +1,5 @@
 #pragma once
-// The campaign option sample.target_standard_error (issue 6): stop adding realizations to a COV level
+// The campaign option sample.target_standard_error (analysis/README.md §9): stop adding realizations to a COV level
 // once the relative standard error of its mean N_U is small enough at every CSA. The paper settled on
 // 30 realizations (50 at COV = 0.1) by eye; this makes the choice a number.
 //

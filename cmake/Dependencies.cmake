@@ -42,7 +42,7 @@ if(NOT METIS_FOUND)
   sgf_missing("METIS" "libmetis-dev")
 endif()
 
-# The threaded pair loop of large scenes (issue 11); GCC's libgomp.
+# The threaded pair loop of large scenes (core/README.md §3); GCC's libgomp.
 find_package(OpenMP QUIET COMPONENTS CXX)
 if(NOT OpenMP_CXX_FOUND)
   sgf_missing("OpenMP for C++" "libgomp1 (with g++)")

@@ -1,4 +1,5 @@
-# core: the DEM engine. Eigen and GSL, METIS and OpenMP for large scenes; never MPI, HDF5 or YAML (DESIGN.md).
+# core: the DEM engine. Eigen and GSL, METIS and OpenMP for large scenes; never MPI, HDF5 or YAML, so the engine
+# stays testable and reusable without them (README.md, "Folders").
 add_library(sgf_core STATIC
   Consolidation.cc
   ContactList.cc
@@ -14,5 +15,5 @@ add_library(sgf_core STATIC
 target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sgf_core PUBLIC sgf_options Eigen3::Eigen GSL::gsl PRIVATE METIS::METIS OpenMP::OpenMP_CXX)
 
-# Sample generation (issue 4).
+# Sample generation (core/README.md §1).
 target_sources(sgf_core PRIVATE ParticleSizeDistribution.cc SampleGenerator.cc)

@@ -1,5 +1,5 @@
 #pragma once
-// Driver: consolidation of a gas-like cloud to σ0 and a target void ratio e0 (METHOD.md §4).
+// Driver: consolidation of a gas-like cloud to σ0 and a target void ratio e0 (core/README.md §4).
 //   1. isotropic compression to σ0 with the final stiffness and a high initial friction;
 //   2. holding σ0, friction lowered step by step (tan μ × frictionFactor, or μ − frictionStepDeg) until e ≤ e0; the servo stops
 //      the moment e crosses e0, so e0 is met to one step's strain instead of one friction step's jump;

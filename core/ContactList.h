@@ -1,5 +1,6 @@
 #pragma once
-// Verlet neighbour list in compressed rows with the contact history beside it (STYLE.md §4).
+// Verlet neighbour list in compressed rows with the contact history beside it, remapped by
+// particle-id pair after each rebuild.
 // Row i holds the candidate partners j > i of particle i with the periodic shift n of j's image
 // (l = x_j + H·n − x_i). A candidate is "active" while the spheres overlap; its history (shear force,
 // rolling and twisting moments) lives in the same slot and is carried over a rebuild by matching

@@ -1,6 +1,6 @@
 #pragma once
 // The reference contact law: Cundall–Strack with rolling (and optional twisting) resistance,
-// METHOD.md §2. Sign conventions: n points from particle i to particle j; the force and moments
+// core/README.md §2. Sign conventions: n points from particle i to particle j; the force and moments
 // computed here act on j, and their opposites on i. Forces in N, moments in N·m, stiffness in N/m
 // (rolling and twisting stiffness in N·m/rad).
 //

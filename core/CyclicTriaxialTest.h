@@ -1,5 +1,5 @@
 #pragma once
-// Driver: strain-controlled undrained (constant-volume) cyclic triaxial test (METHOD.md §5).
+// Driver: strain-controlled undrained (constant-volume) cyclic triaxial test (core/README.md §5).
 //   ε_zz(t) = CSA·sin(2πf·t), compression positive (axial shortening first), ε_xx = ε_yy = −ε_zz/2.
 // ε is the logarithmic strain: H_zz = H_zz(0)·exp(−ε_zz). Each step applies L_zz·Δt = −(ε(t+Δt) − ε(t)),
 // so the strain telescopes to the sine exactly and tr L = 0 keeps the volume to round-off.

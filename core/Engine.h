@@ -1,5 +1,5 @@
 #pragma once
-// The DEM engine: spheres in a deforming periodic cell (METHOD.md §2–3).
+// The DEM engine: spheres in a deforming periodic cell (core/README.md §2–§3).
 //
 // One step (leap-frog, forces always current with positions):
 //   1. v ← v + Δt·(F + F_damp)/m,  ω ← ω + Δt·(T + T_damp)/I   (local non-viscous damping)
@@ -29,7 +29,7 @@ struct EngineSettings {
   double fixedTimeStep = 0;     // [s]; > 0 replaces the critical-step estimate
   double skinFactor = 0.3;      // Verlet skin as a fraction of the mean radius
   bool renumber = true;         // Morton order of the particles at the first list build (memory locality)
-  // Large scenes (issue 11): a scene of at least 2·particlesPerPart particles is cut into
+  // Large scenes (core/README.md §3): a scene of at least 2·particlesPerPart particles is cut into
   // N / particlesPerPart METIS parts, which threads share out. The parts fix the order in which forces
   // are summed, so results depend on the scene and these settings, never on `threads`.
   std::int64_t particlesPerPart = 10000;  // 0: never partition

@@ -1,5 +1,6 @@
 #pragma once
-// The one error type of sgf-mc (STYLE.md: one exception type with context).
+// The one error type of sgf-mc (one exception type with context, so every message carries where it
+// came from).
 // `kind` decides the exit code and whether a campaign task fails or the whole run stops.
 #include <stdexcept>
 #include <string>

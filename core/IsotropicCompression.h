@@ -1,5 +1,5 @@
 #pragma once
-// Driver: isotropic stress servo on the cell's diagonal strain rates (METHOD.md §4 step 1).
+// Driver: isotropic stress servo on the cell's diagonal strain rates (core/README.md §4, step 1).
 // Each axis k is strained per step by ε_k = gain·(σ_kk − σ0)/K, capped at maxStrainPerStep, with K the
 // packing's current stiffness (Engine::isotropicStiffness): a gas-like cloud is compressed at the cap,
 // and near jamming the servo takes a fixed fraction of the remaining error per step whatever the stiffness.

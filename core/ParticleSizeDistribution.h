@@ -1,5 +1,5 @@
 #pragma once
-// Particle size distributions as sieve tables (METHOD.md §1): sizes d_i [m] and cumulative mass percent
+// Particle size distributions as sieve tables (core/README.md §1): sizes d_i [m] and cumulative mass percent
 // finer P_i [%]. Between sieves P is linear in ln d (the mass density per ln d is constant there), the
 // usual reading of a grading curve on log paper; P = 0 below the first sieve and 100 above the last.
 // A first sieve with P_0 > 0 holds that much mass exactly at d_0 (a perturbed curve may have one).
@@ -63,7 +63,7 @@ struct PerturbedPsd {
 };
 
 /// One realization of paper Eq. 3, P_i = P_i^target·(1 + w_i·COV_i), w_i ~ N(0, 1) independent per sieve,
-/// followed by the METHOD.md §1 repair: clamp to [0, 100], running maximum from fine to coarse, the
+/// followed by the repair of core/README.md §1: clamp to [0, 100], running maximum from fine to coarse, the
 /// coarsest sieve kept at 100 %. `cov` [-] is one value for all sieves or one per sieve, each ≥ 0.
 /// Exactly one Gaussian draw per sieve is taken from `rng` (stream::kPsd) whatever the COV, so a COV
 /// of 0 reproduces the target bit for bit and the draws never shift another stream.

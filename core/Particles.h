@@ -20,7 +20,7 @@ struct Particles {
   std::vector<double> radius;       // [m]
   std::vector<double> mass;         // [kg]
   std::vector<double> inertia;      // [kg·m²], 2/5·m·r²
-  std::vector<double> stiffness;    // per-particle spring k_i [N/m] of the contact law (METHOD.md §2)
+  std::vector<double> stiffness;    // per-particle spring k_i [N/m] of the contact law (core/README.md §2)
   // Derived from mass and inertia (refreshInverse), so the integrator multiplies instead of dividing;
   // 1/m is the same double wherever it is computed, so the trajectory is bit-identical either way.
   std::vector<double> inverseMass, inverseInertia;

@@ -1,5 +1,5 @@
 #pragma once
-// Graph partitioning of a packing for the threaded pair loop (issue 11): METIS k-way on the Verlet
+// Graph partitioning of a packing for the threaded pair loop (core/README.md §3): METIS k-way on the Verlet
 // candidate graph, and the particle order that makes every part one contiguous index range.
 //
 // The engine's results depend on the parts (they fix the order in which forces are summed), never on

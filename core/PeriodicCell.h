@@ -1,5 +1,5 @@
 #pragma once
-// The periodic parallelepiped cell (METHOD.md §3). Columns of H are the cell vectors; a point x has
+// The periodic parallelepiped cell (core/README.md §3). Columns of H are the cell vectors; a point x has
 // reduced coordinates s = H⁻¹·x, and its periodic images are x + H·n, n ∈ ℤ³.
 // The cell moves by a velocity gradient L, dH/dt = L·H, integrated exactly: H ← exp(L·Δt)·H, so a
 // traceless L keeps det(H) constant to round-off (no drift however many steps).

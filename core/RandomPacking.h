@@ -1,6 +1,6 @@
 #pragma once
 // Gas-like clouds: random sequential placement of spheres in a periodic cell without overlap
-// (periodic images included), largest first (METHOD.md §1 "Placement").
+// (periodic images included), largest first (core/README.md §1, "Placement").
 #include <vector>
 
 #include "PeriodicCell.h"

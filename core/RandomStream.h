@@ -1,6 +1,7 @@
 #pragma once
-// GSL random streams keyed by (campaign seed, stream name, COV value, realization index) (METHOD.md "Seeds").
-// Every stream name of the project is listed here, in one place (STYLE.md §7).
+// GSL random streams keyed by (campaign seed, stream name, COV value, realization index) (core/README.md §6).
+// Every stream name of the project is listed here, in one place, so that two purposes can never
+// share a stream by accident.
 #include <gsl/gsl_rng.h>
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Random samples of a (perturbed) PSD, METHOD.md §1: grain sizes drawn so that the generated *mass*
+// Random samples of a (perturbed) PSD, core/README.md §1: grain sizes drawn so that the generated *mass*
 // distribution follows the curve (or, as an option, the number distribution, as YADE's makeCloud does
 // by default), a cell size from one of three policies, and a gas-like cloud placed largest first.
 //
@@ -95,7 +95,7 @@ private:
 
 /// COV_t [-] of one COV's realizations (paper Table 3): the mean over sieves of the standard deviation
 /// (n − 1) over the mean of the generated percent finer. Rows are realizations, columns the target's
-/// sieves. Sieves whose target is 0 % or 100 % are left out (METHOD.md §1 [choice]: their COV is
+/// sieves. Sieves whose target is 0 % or 100 % are left out (a reading, core/README.md §1: their COV is
 /// undefined or zero), and so is a sieve whose generated mean is 0. BadInput with fewer than two rows.
 double covT(const std::vector<std::vector<double>>& percentFiner, const ParticleSizeDistribution& target);
 double covT(const std::vector<Sample>& samples, const ParticleSizeDistribution& target, SizeBasis by = SizeBasis::Mass);

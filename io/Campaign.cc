@@ -34,7 +34,7 @@ const Range kStiffnessRange = Range::closed(1e5, 1e12, "1/m");
 const Range kTimeStepFactorRange = Range{0, 0.85, true, false, ""};
 
 // Every key of schema 1, section by section: the readers below refuse anything else, and a key typed
-// in the wrong section is suggested where it belongs. README.md documents each one.
+// in the wrong section is suggested where it belongs. io/campaign-reference.md documents each one.
 const yaml::KeyIndex kSchema = {
     {"",
      {"schema", "campaign", "material", "sample", "contact", "consolidation", "test", "numerics", "outputs",
@@ -565,8 +565,8 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
     t.csa = {0.001, 0.002, 0.004};
   }
   t.frequency = m.number("frequency_Hz", 0.0083, Range::positive(1e6, "Hz"));
-  // The default loading (issue 17's error study): each CSA time-scaled on its own to I = 1e-3, within
-  // 2.2 % of the paper's time scale on N_U, CSR and θ at a quarter of its cost. A campaign that names
+  // The default loading (chosen by the full-size error study, jobs/examples/convergence-report/): each
+  // CSA time-scaled on its own to I = 1e-3, within 2.2 % of the paper's time scale on N_U, CSR and θ at a quarter of its cost. A campaign that names
   // its frequency and no scaling runs at that frequency, as written.
   const int scalingDefault = m.has("frequency_Hz") ? 0 : 1;
   t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", scalingDefault, {"none", "frequency", "density"}));
@@ -683,7 +683,7 @@ double settingOf(const CampaignSpec& spec, const std::string& name) {
   return spec.numerics.skinFactor;
 }
 
-// Ladders of numerical settings, one at a time around the campaign's own (issue 6).
+// Ladders of numerical settings, one at a time around the campaign's own (analysis/README.md §9).
 void readConvergence(const MapReader& root, CampaignSpec& spec) {
   const MapReader m = root.section("convergence", keysOf("convergence"));
   ConvergenceSpec& c = spec.convergence;

@@ -2,7 +2,7 @@
 // A campaign file (YAML, `schema: 1`) turned into an immutable, validated spec. The spec holds SI
 // units (m, s, kg, Pa; angles in degrees like ContactParams, strain amplitudes as fractions); the
 // YAML keys carry friendlier units in their names (sigma0_kPa, csa_percent, d_fines_mm, ...).
-// Every key, its default, unit and accepted range: README.md, "Campaign file reference".
+// Every key, its default, unit and accepted range: io/campaign-reference.md.
 //
 // loadCampaign() reads, never writes: bad input throws sgf::Error(BadInput) with a one-line message
 //   FILE:LINE:COL: key.path: what is wrong; accepted: ...[; did you mean 'x'?]
@@ -54,7 +54,7 @@ struct CovLevel {
   double value = 0;                       // the scalar COV, or the mean of the per-sieve values
   std::vector<double> perSieve;           // empty: `value` at every sieve
 
-  /// The COV entering the random streams' seeds (METHOD.md "Seeds"): `value`, which the loader
+  /// The COV entering the random streams' seeds (core/README.md §6): `value`, which the loader
   /// keeps unique across levels.
   double seedKey() const { return value; }
   double at(std::size_t sieve) const { return perSieve.empty() ? value : perSieve[sieve]; }
@@ -187,7 +187,7 @@ struct PointParameter {
 inline const std::vector<std::string> kPointParameterNames = {"k_per_m", "friction_deg", "eta_r",
                                                               "alpha_r", "shear_ratio", "damping"};
 
-struct MorrisSpec {                       // campaign.type: morris (METHOD.md §7)
+struct MorrisSpec {                       // campaign.type: morris (analysis/README.md §7)
   std::vector<PointParameter> parameters;
   std::int64_t trajectories = 50, levels = 6;
   bool campolongo = false;                // Campolongo (2007) selection of r out of `candidates`
@@ -207,7 +207,7 @@ struct CalibrationTargetSpec {
 
 enum class CalibrationMethod { Simplex, GaussNewton };
 
-struct CalibrateSpec {                    // campaign.type: calibrate (METHOD.md §8)
+struct CalibrateSpec {                    // campaign.type: calibrate (analysis/README.md §8)
   std::vector<PointParameter> parameters;
   std::vector<CalibrationTargetSpec> targets;  // their CSAs are the tests' (test.csa_percent is not given)
   std::int64_t seeds = 2;                 // samples per evaluation, the same for every point
@@ -233,7 +233,7 @@ struct ConvergenceLadder {
                                           // for the skin (exact either way) the campaign's own value
 };
 
-struct ConvergenceSpec {                  // campaign.type: convergence (issue 6)
+struct ConvergenceSpec {                  // campaign.type: convergence (analysis/README.md §9)
   std::vector<ConvergenceLadder> ladders;
   std::int64_t seeds = 8;                 // realizations per setting, the same samples at every setting
   std::vector<PointParameter> parameters; // one per ladder (its name; the campaign's own value as start)
@@ -340,7 +340,7 @@ CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa);
 /// the store keeps them, and a resume with changed files is refused.
 std::string packingFingerprints(const CampaignSpec& spec);
 
-/// Every key path of schema 1 ("schema", "campaign.name", ...), in the order of README.md's table.
+/// Every key path of schema 1 ("schema", "campaign.name", ...), in the order of io/campaign-reference.md's table.
 std::vector<std::string> campaignKeyPaths();
 
 /// The folders searched for built-in materials (`material: {file: ottawa_f65}`), in order.

@@ -126,7 +126,7 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
       f = t.targetInertialNumber / (2 * M_PI * scaled * plan.d50 * std::sqrt(rho / sigma0));
     else if (t.timeScaling == TimeScaling::Density)
       rho = sigma0 * std::pow(t.targetInertialNumber / (2 * M_PI * scaled * f * plan.d50), 2);
-    // METHOD.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
+    // core/README.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
     const double dt = spec.numerics.fixedTimeStep > 0
                           ? spec.numerics.fixedTimeStep
                           : testTimeStepFactor(spec) * r * std::sqrt(2 * r * rho / particleStiffness(law, r)) /

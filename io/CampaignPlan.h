@@ -1,9 +1,9 @@
 #pragma once
 // The expanded plan of a campaign as `sgf-mc check` prints it: how many samples and tests, how their
-// seeds are made, and a rough cost. The farm's task list (issue 7) is built from the same spec.
+// seeds are made, and a rough cost. The farm's task list (mc/Plan) is built from the same spec.
 //
-// The cost is an estimate, checked against a measured run (issue 17: jobs/examples/paper-fraction-report/,
-// within 10 %): Δt from METHOD.md §3 at the smallest possible grain (half the finest sieve; within
+// The cost is an estimate, checked against a measured run (jobs/examples/paper-fraction-report/,
+// within 10 %): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
 // 0.1 % of the drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps
 // N × (Σ over CSAs of steps per cycle × typical cycles + the consolidation's steps), at a measured rate
 // per core. The typical cycles of a test at CSA c are 1 + 6·(0.2 %/c)^1.1: the calibrated law

@@ -1,5 +1,5 @@
 #pragma once
-// Task checkpoints (DESIGN.md "Checkpoints and resume"): one file per running task, in a folder next
+// Task checkpoints (jobs/README.md, "Resume"): one file per running task, in a folder next
 // to the store, `<store>.checkpoints/task-<index>.bin`, written atomically (a temporary file in the
 // same folder, fsync, rename, fsync of the folder), so a kill at any moment leaves either the previous
 // checkpoint or the new one, never a torn file. A header guards the payload (the task's own save()):

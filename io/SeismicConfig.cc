@@ -56,7 +56,8 @@ const std::vector<std::string>& keysOf(const std::string& section) {
   throw Error(ErrorKind::Runtime, "seismic schema: no section " + section);
 }
 
-// The turbine file's keys (shared/reference/iea15mw_monopile.yaml plus the two RNA keys it lacks).
+// The turbine file's keys (the IEA 15-MW reference turbine's published values plus the two RNA keys
+// they lack; analysis/seismic/turbines/iea15mw_monopile.yaml).
 const yaml::KeyIndex kTurbineSchema = {
     {"",
      {"hub_height_m", "rotor_diameter_m", "tower", "monopile", "transition_piece_mass_t", "rna_mass_t",

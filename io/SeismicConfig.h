@@ -1,5 +1,5 @@
 #pragma once
-// The seismic monopile application's input (METHOD.md §9, issue 10): a seismic file (YAML,
+// The seismic monopile application's input (analysis/seismic/README.md): a seismic file (YAML,
 // `schema: 1`), the turbine file it names (the IEA 15 MW monopile by default) and the parameter
 // ensemble (CSV) it names, turned into one immutable, validated spec in SI units. The keys carry
 // friendlier units in their names (pga_g, shear_modulus_MPa, wall_top_mm, ...); every key, its

@@ -1,5 +1,5 @@
 #pragma once
-// The campaign store: one HDF5 file per campaign (DESIGN.md "The store"). Layout, with T tasks
+// The campaign store: one HDF5 file per campaign (README.md, "Results and reports"). Layout, with T tasks
 // (= samples, cov-major: the levels' realizations one after the other; a level may have its own count), C CSAs, K the cycle cap,
 // S sieves of the material, L COV levels; every array is fixed-size, contiguous and allocated at
 // creation (NaN for unwritten doubles, 0 for integers, empty strings):

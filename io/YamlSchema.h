@@ -52,7 +52,7 @@ std::int64_t readInteger(const Document& doc, const Node& node, const std::strin
 /// Where to look for a key that is unknown in one section but known in another, for suggestions.
 using KeyIndex = std::vector<std::pair<std::string, std::vector<std::string>>>;  // section -> keys
 
-/// "schema" and every "section.key" of a schema (the README's reference tables list exactly these).
+/// "schema" and every "section.key" of a schema (io/campaign-reference.md's table lists exactly these).
 std::vector<std::string> keyPaths(const KeyIndex& schema);
 
 class MapReader {

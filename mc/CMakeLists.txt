@@ -15,12 +15,12 @@ add_executable(sgf-mc main.cc)
 target_link_libraries(sgf-mc PRIVATE sgf_mc)
 set_target_properties(sgf-mc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_sources(sgf_mc PRIVATE RealizationRun.cc verb_triaxial.cc)
-# The farm (issue 7): plan, MPI master/worker scheduling, progress, the status verb.
+# The farm: plan, MPI master/worker scheduling, progress, the status verb.
 target_sources(sgf_mc PRIVATE Plan.cc Farm.cc Progress.cc verb_status.cc)
-# The analysis stage's command line (issue 8).
+# The analysis stage's command line (analysis/README.md).
 target_sources(sgf_mc PRIVATE verb_analyze.cc)
-# Parameter-point campaigns (issue 9): the calibration driver; Morris runs through the plan alone.
+# Parameter-point campaigns (Morris, calibrate): the calibration driver; Morris runs through the plan alone.
 target_sources(sgf_mc PRIVATE Calibration.cc)
-# The seismic monopile application (issue 10).
+# The seismic monopile application (analysis/seismic/README.md).
 target_sources(sgf_mc PRIVATE verb_seismic.cc)
 target_link_libraries(sgf_mc PUBLIC sgf_seismic)

@@ -1,5 +1,5 @@
 #pragma once
-// campaign.type: calibrate (METHOD.md §8, issue 9): Nelder–Mead (GSL nmsimplex2, analysis/
+// campaign.type: calibrate (analysis/README.md §8): Nelder–Mead (GSL nmsimplex2, analysis/
 // SimplexCalibration) over the free contact parameters, minimising Σ w_j (ln N_U,j − ln target_j)².
 //
 // GSL asks for one point at a time, so the parallelism is inside an evaluation: its tests (every

@@ -1,5 +1,5 @@
 #pragma once
-// The MPI sample farm (issue 7). Every rank of MPI_COMM_WORLD calls runFarm(). Rank 0 is the master
+// The MPI sample farm. Every rank of MPI_COMM_WORLD calls runFarm(). Rank 0 is the master
 // and also computes: between slices of its own task (Task::advance(sliceSteps)) it serves the workers
 // with non-blocking probes, handing out tasks longest-expected-first. Every rank writes its own tasks'
 // rows into the store independently (a fixed slot per task); nothing is collective per task.

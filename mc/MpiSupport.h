@@ -22,7 +22,7 @@ class MpiSession {
     int ready = 0;
     MPI_Initialized(&ready);
     if (!ready) {
-      // Funneled: a task of a partitioned sample runs OpenMP threads (issue 11), and only the
+      // Funneled: a task of a partitioned sample runs OpenMP threads (core/README.md §3), and only the
       // thread that called MPI_Init ever calls MPI.
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);

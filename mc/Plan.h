@@ -1,8 +1,8 @@
 #pragma once
-// The farm's task list (issue 7): the COV list × realizations, one task per realization (the task runs
+// The farm's task list: the COV list × realizations, one task per realization (the task runs
 // every CSA on its sample). Task index = row in the store, cov-major: index = (tasks of the levels before
 // covIndex) + realization; a level may have its own count. A task's seeds come from (campaign seed, stream name, COV value, realization index)
-// only, through streamSeed (METHOD.md "Seeds"): never from the rank, the time or the order.
+// only, through streamSeed (core/README.md §6): never from the rank, the time or the order.
 // Tasks run longest expected first (ties by index), so the long ones do not end the campaign alone.
 #include <cstdint>
 #include <functional>

@@ -1,5 +1,5 @@
 // sgf-mc seismic FILE.yaml [--out DIR] [--realizations N]: the Monte Carlo seismic analysis of the
-// monopile turbine on degrading p-y springs (METHOD.md §9, analysis/seismic). Per event: the
+// monopile turbine on degrading p-y springs (analysis/seismic/README.md). Per event: the
 // non-degrading run, the ensemble-mean baseline and one run per ensemble realization, farmed out over
 // MPI ranks by a simple dynamic master/worker (rank 0 also computes, in slices, answering the workers
 // between them). Rank 0 prints the summary table and writes the CSV files and plots to DIR.
@@ -281,7 +281,8 @@ int runSeismic(const SeismicOptions& o) {
 Action addSeismicVerb(CLI::App& app) {
   auto o = std::make_shared<SeismicOptions>();
   auto* sub = app.add_subcommand(
-      "seismic", "Monte Carlo seismic analysis of a monopile turbine on degrading p-y springs (METHOD.md §9)");
+      "seismic",
+      "Monte Carlo seismic analysis of a monopile turbine on degrading p-y springs (analysis/seismic/README.md)");
   sub->add_option("file", o->file, "seismic file (YAML, schema 1; jobs/examples/seismic.yaml shows every key)")->required();
   sub->add_flag("--check", o->checkOnly, "validate the file and print the study; runs nothing, writes nothing");
   sub->add_option("--out", o->out, "output folder overriding seismic.output (relative to the working directory)");

@@ -1,5 +1,5 @@
 #pragma once
-// A planar Euler–Bernoulli beam along a vertical axis (METHOD.md §9: tower and monopile as beam
+// A planar Euler–Bernoulli beam along a vertical axis (analysis/seismic/README.md: tower and monopile as beam
 // elements): nodes at increasing elevation z, element e joining nodes e and e+1 with a constant
 // section (EI, mass per length, axial compression for the geometric stiffness), point masses with
 // rotary inertia. Two DOFs per node, lateral displacement u [m] and rotation θ = du/dz [rad], ordered

@@ -1,4 +1,4 @@
-# analysis/seismic: the monopile wind turbine on degrading p-y springs (METHOD.md §9, issue 10):
+# analysis/seismic: the monopile wind turbine on degrading p-y springs (analysis/seismic/README.md):
 # beam model, p-y springs, Newmark–Newton time histories with online rainflow degradation, ensemble
 # statistics and plots. Signals (records, site response, rainflow, DEL) come from analysis/signals.
 add_library(sgf_seismic STATIC

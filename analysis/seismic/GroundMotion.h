@@ -1,5 +1,5 @@
 #pragma once
-// From an event of the seismic file to the free-field motion at every spring (METHOD.md §9): the
+// From an event of the seismic file to the free-field motion at every spring (analysis/seismic/README.md): the
 // record (PEER .AT2, or a synthetic Kanai–Tajimi/Clough–Penzien record, seeded) scaled to the target
 // PGA, then the linear 1D site response (analysis/signals SiteResponse: one uniform layer of the soil's
 // G and ρ from the mudline to the pile tip, or column_depth_m, over an elastic half-space) to the depth

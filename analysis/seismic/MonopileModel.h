@@ -1,5 +1,5 @@
 #pragma once
-// The monopile wind turbine as a beam on nonlinear Winkler springs (METHOD.md §9), built from a
+// The monopile wind turbine as a beam on nonlinear Winkler springs (analysis/seismic/README.md), built from a
 // TurbineSpec (geometry, masses, steel), a SoilSpec (API sand, G, ρ) and a StructureSpec (mesh,
 // damping, gravity) of io/SeismicConfig.h.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Soil reaction springs of the embedded pile (METHOD.md §9): the API sand p-y backbone and three
+// Soil reaction springs of the embedded pile (analysis/seismic/README.md): the API sand p-y backbone and three
 // spring laws built on it, each a force–displacement law of one node's spring (force P, stiffness K
 // already integrated over the node's tributary length).
 //

@@ -1,5 +1,5 @@
 #pragma once
-// One seismic time history of the monopile turbine on (degrading) p-y springs (METHOD.md §9).
+// One seismic time history of the monopile turbine on (degrading) p-y springs (analysis/seismic/README.md).
 //
 // SeismicSystem: the configuration's matrices, shared by every run — K (elastic minus geometric), M
 // (consistent), Rayleigh C = a0·M + a1·K_elastic with ζ at two fore-aft modes of the structure on the
@@ -22,11 +22,12 @@
 // when, how far the residual got and which spring was softest. Nothing is hidden: the number of
 // substepped steps and the deepest halving are in the result.
 //
-// Degradation (METHOD.md §6, §9): after every converged step each spring's reaction δ·p is pushed into
-// its own online rainflow counter (analysis/signals RainflowCounter: full cycles and ASTM step-5 half
-// cycles as they close); a counted range S gives CSR = (S/2)/(δ·P) [choice: half-range over the current
-// ultimate capacity], N_U = 10^((S1 − CSR)/k_s) from the fatigue line, and D += count/N_U (cycles with
-// CSR below csrThreshold do no damage). The spring's stiffness and capacity are then both δ(D) times
+// Degradation (analysis/README.md §4, analysis/seismic/README.md): after every converged step each
+// spring's reaction δ·p is pushed into its own online rainflow counter (analysis/signals
+// RainflowCounter: full cycles and ASTM step-5 half cycles as they close); a counted range S gives
+// CSR = (S/2)/(δ·P) [a reading: half-range over the current ultimate capacity],
+// N_U = 10^((S1 − CSR)/k_s) from the fatigue line, and D += count/N_U (cycles with CSR below
+// csrThreshold do no damage). The spring's stiffness and capacity are then both δ(D) times
 // their initial values, δ the Allotey–El Naggar curve (θ, δ_f): since both scale together the law's
 // shape in y is unchanged and the force is simply δ·p(y) on the undegraded history. With degradation
 // disabled δ stays exactly 1, so a run whose δ(D) ≡ 1 (δ_f = 1) is bit-identical to it. D is counted

@@ -1,5 +1,5 @@
 #pragma once
-// The Monte Carlo study of a seismic file (METHOD.md §9): for every event, the non-degrading run, the
+// The Monte Carlo study of a seismic file (analysis/seismic/README.md): for every event, the non-degrading run, the
 // ensemble-mean baseline and one run per ensemble realization (tasks), and their reduction across
 // realizations — envelope bands (percentiles per elevation), peak and DEL statistics, DEL_norm =
 // DEL/DEL(non-degrading) histogram — written as CSV files and gnuplot PNGs, with the summary table

@@ -1,6 +1,6 @@
 #pragma once
 // A ground-motion acceleration time history at a constant time step, the common currency of the
-// AT2 reader, the synthetic generator and the site response (METHOD.md §9), with the few operations
+// AT2 reader, the synthetic generator and the site response (analysis/seismic/README.md), with the few operations
 // every source needs: PGA, scaling to a target PGA, integration and drift (baseline) correction.
 #include <string>
 #include <vector>

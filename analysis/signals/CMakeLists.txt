@@ -1,4 +1,4 @@
-# analysis/signals: signal processing for the seismic application (METHOD.md §9): rainflow counting
+# analysis/signals: signal processing for the seismic application (analysis/seismic/README.md): rainflow counting
 # (offline and online), damage equivalent loads, ground-motion records (PEER .AT2 reader, synthetic
 # Kanai–Tajimi / Clough–Penzien records), linear 1D site response. GSL, Eigen and core's Error only.
 add_library(sgf_signals STATIC

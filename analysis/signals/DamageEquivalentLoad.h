@@ -1,5 +1,5 @@
 #pragma once
-// Damage equivalent load (METHOD.md §9): the constant range that, repeated N_eq times, does the
+// Damage equivalent load (analysis/seismic/README.md): the constant range that, repeated N_eq times, does the
 // damage of the counted spectrum under a Wöhler slope m (Miner's rule):
 //   DEL = (Σ n_i S_i^m / N_eq)^(1/m),   S_i = rainflow range, n_i = its count (1 or 0.5).
 // Paper defaults: m = 4, N_eq = 2×10⁸.

@@ -1,5 +1,5 @@
 #pragma once
-// Rainflow cycle counting per ASTM E1049-85 §5.4.4 (the three-point method, METHOD.md §9):
+// Rainflow cycle counting per ASTM E1049-85 §5.4.4 (the three-point method; analysis/seismic/README.md):
 //   1. read the next peak or valley (reversal); the first and last points of the series count as reversals;
 //   2. with X the most recent range and Y the one before it (three most recent kept reversals):
 //   3. if X < Y read on; otherwise

@@ -1,5 +1,5 @@
 #pragma once
-// Linear 1D site response (METHOD.md §9): vertically propagating SH waves through horizontal
+// Linear 1D site response (analysis/seismic/README.md): vertically propagating SH waves through horizontal
 // visco-elastic layers (shear beam) over a rigid or elastic base, solved in the frequency domain as
 // SHAKE does (Schnabel, Lysmer & Seed 1972; Kramer 1996 §7.2): complex modulus G* = G(1 + 2iζ),
 // k* = ω/√(G*/ρ), per layer u(z) = A e^{ik*z} + B e^{−ik*z} (z down from the layer's top, time factor

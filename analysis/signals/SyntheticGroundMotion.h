@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic ground-motion records (METHOD.md §9) as a uniformly modulated filtered white noise:
+// Synthetic ground-motion records (analysis/seismic/README.md) as a uniformly modulated filtered white noise:
 //   a(t) = e(t) · x(t),   x stationary Gaussian with the Clough–Penzien spectrum
 //   S(ω) ∝ (ω_g⁴ + 4ζ_g²ω_g²ω²) / ((ω_g² − ω²)² + 4ζ_g²ω_g²ω²)    Kanai–Tajimi (soil filter)
 //         · ω⁴ / ((ω_f² − ω²)² + 4ζ_f²ω_f²ω²)                         Clough–Penzien high-pass (ω_f = 0 → pure K–T)

@@ -1,4 +1,4 @@
-# One Ottawa F65 sample of about 1000 particles consolidated to 100 kPa at e0 = 0.608 (METHOD.md §4),
+# One Ottawa F65 sample of about 1000 particles consolidated to 100 kPa at e0 = 0.608 (core/README.md §4),
 # then one LEAP calibration test (CSA 0.2 %, 4.87 cycles to liquefaction in the laboratory).
 # The consolidated packing is stored, for inspection and for reuse as a starting point.
 schema: 1

@@ -1,4 +1,4 @@
-# Error against run time in minutes (issue 6): jobs/examples/convergence.yaml's ladders on 300-particle
+# Error against run time in minutes (analysis/README.md §9): jobs/examples/convergence.yaml's ladders on 300-particle
 # samples at CSA 0.4 %, 8 seeds per setting. The settings vary one at a time around the campaign's own
 # (c = 0.5, I = 5e-3, 300 particles, skin 0.3), every setting on the same 8 samples.
 #   mpirun -n 2 sgf-mc jobs/examples/convergence-small.yaml && sgf-mc analyze convergence-small.h5

@@ -1,4 +1,4 @@
-# Error against run time (issue 6): the reference test of the issue (Ottawa F65, 100 kPa, e0 = 0.608,
+# Error against run time (analysis/README.md §9): the reference test of the study (Ottawa F65, 100 kPa, e0 = 0.608,
 # CSA 0.2 %, the calibrated law ottawa_f65_leap) over ladders of the settings that trade accuracy for time
 # (time-step factor, inertial number of the time scaling, particle count, Verlet skin), one at a time
 # around c = 0.5, I = 1e-3, 3000 particles, skin 0.3, each on the same 8 samples.

@@ -1,4 +1,4 @@
-# The paper's Morris global sensitivity study (METHOD.md §7, issue 9): r = 50 trajectories over
+# The paper's Morris global sensitivity study (analysis/README.md §7): r = 50 trajectories over
 # p = 5 parameters (k, μ, η_r, α_r, υ = k_t/k_n) with l = 6 levels, N_U and CSR at CSA 0.1, 0.2 and
 # 0.4 %, Ottawa F65 at 100 kPa and e0 = 0.608, ~3000 particles at the paper's f = 0.0083 Hz.
 #   mpirun -n 64 sgf-mc jobs/examples/morris.yaml && sgf-mc analyze morris.h5
@@ -40,7 +40,7 @@ morris:
   trajectories: 50
   levels: 6
   seeds: 1
-  parameters:                   # METHOD.md §7 ranges ([choice] for υ: the paper's range is garbled)
+  parameters:                   # the paper's ranges (analysis/README.md §7; υ's is a reading: the paper's is garbled)
     - {name: k_per_m, lo: 1.0e7, hi: 5.0e7}
     - {name: friction_deg, lo: 10, hi: 35}
     - {name: eta_r, lo: 0, hi: 0.4}

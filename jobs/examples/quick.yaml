@@ -10,7 +10,7 @@ campaign:
   output: quick.h5              # relative to this file's folder; `--output PATH` overrides it
 
 material:
-  file: ottawa_f65              # the built-in copy of shared/reference/ottawa_f65.yaml
+  file: ottawa_f65              # built-in: io/materials/ottawa_f65.yaml (Ottawa F65, 20 sieves)
 
 sample:
   cov: [0, 0.05]

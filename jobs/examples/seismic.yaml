@@ -1,4 +1,4 @@
-# The seismic monopile example (METHOD.md §9, issue 10): the IEA 15 MW monopile turbine on degrading
+# The seismic monopile example (analysis/seismic/README.md): the IEA 15 MW monopile turbine on degrading
 # API sand p-y springs under a short and a long synthetic Kanai–Tajimi event at 0.25 g, one run per
 # ensemble realization plus the ensemble-mean baseline and the non-degrading run.
 #   mpirun -n 2 build/sgf-mc seismic jobs/examples/seismic.yaml [--out DIR] [--realizations N]
@@ -6,7 +6,7 @@
 #
 # The ensemble, seismic-ensemble.csv, is the `ensemble.csv` that `sgf-mc analyze` wrote for the DEM
 # campaign jobs/examples/paper-small.yaml on the calibrated law ottawa_f65_leap (600 particles,
-# time-scaled: README "The paper's Monte Carlo study"); its COV = 0.05 level, the paper's, has 6 usable
+# time-scaled: jobs/examples/paper-small-report/README.md); its COV = 0.05 level, the paper's, has 6 usable
 # realizations. The paper's full COV = 0.05 ensemble comes from jobs/examples/paper.yaml; any file
 # with the columns cov,realization,ks,s1,delta_f,theta_csa<A>,nu_csa<A> works. Rows with NaN k_s, S1
 # or θ are skipped and counted. Measured: 8.6 s on 2 cores (jobs/examples/seismic-report/).

@@ -1,4 +1,4 @@
-# The paper's Table 2 in minutes (issue 5): θ of the Allotey–El Naggar degradation at nine strain
+# The paper's Table 2 in minutes: θ of the Allotey–El Naggar degradation at nine strain
 # amplitudes, 0.05–0.4 %, at σ0 = 100 kPa, e0 = 0.608, the calibrated law ottawa_f65_leap, on three
 # 300-particle samples at I = 5e-3 with a 150-cycle cap (the paper: one ~3000-particle sample at
 # 0.0083 Hz; the full-size campaign, table2-100kPa.yaml, takes about 13 minutes on 2 cores).

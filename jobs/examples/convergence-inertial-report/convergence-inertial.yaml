@@ -1,4 +1,4 @@
-# The inertial-number ladder of the full-size error study (issue 17), a stated part of it: 4 common
+# The inertial-number ladder of the full-size error study (convergence-report/), a stated part of it: 4 common
 # seeds (of the 8 asked), CSA 0.1, 0.2 and 0.4 %, the calibrated law ottawa_f65_leap, 3000 particles,
 # 100 kPa, e0 0.608, each CSA time-scaled on its own to I = 2.5e-4 (about the paper's 0.0083 Hz at
 # 0.2 %), 1e-3, 2e-3 and 5e-3. The other ladders (time step, particle count, skin) are in convergence.yaml.

@@ -1,4 +1,4 @@
-# The full-size error study of issue 17, as run: the reference test (Ottawa F65, 100 kPa, e0 0.608, the
+# The full-size error study, as run: the reference test (Ottawa F65, 100 kPa, e0 0.608, the
 # calibrated law ottawa_f65_leap, 3000 particles) at CSA 0.1, 0.2 and 0.4 %, each CSA time-scaled on its
 # own, over three ladders around I = 1e-3, c = 0.5, 3000 particles, every rung on the same 8 samples:
 #   inertial number 2.5e-4 (the reference: the paper's 0.0083 Hz is I = 1e-4 to 4e-4 here), 1e-3, 2e-3;

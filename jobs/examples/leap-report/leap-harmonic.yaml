@@ -1,6 +1,6 @@
 # As run on 2026-12-13 for jobs/examples/leap-report/: leap.yaml with contact.combination: harmonic_mean,
 # CSA 0.2 and 0.1 %, a 150-cycle cap. Results: leap-harmonic-0.2-0.1.json.
-# The deterministic Ottawa F65 calibration curve (METHOD.md §8, issue 5): the paper's Table 1
+# The deterministic Ottawa F65 calibration curve (analysis/README.md §8): the paper's Table 1
 # parameters, about 3000 particles, σ0 = 100 kPa, e0 = 0.608, at the three LEAP amplitudes
 # (laboratory: N_U = 4.87, 14 and 97 cycles at CSA 0.2, 0.1 and 0.05 %).
 #   sgf-mc triaxial jobs/examples/leap.yaml          (one sample, consolidated once, three tests)
@@ -22,7 +22,7 @@ sample:
   realizations: 1
   particles: 3000
 
-contact:                        # the paper's Table 1 (../shared/reference/leap_targets.yaml)
+contact:                        # the paper's Table 1 (io/materials/laws/paper_table1.yaml)
   k_per_m: 2.0e7
   alpha_r: 3
   friction_deg: 15

@@ -1,5 +1,5 @@
 # A stated fraction of the paper's sweep (jobs/examples/paper.yaml), run end to end on 2 cores to measure
-# its cost against sgf-mc check's estimate (issue 17): the first realization of each COV level and the
+# its cost against sgf-mc check's estimate: the first realization of each COV level and the
 # second of COV 0 (6 of 170 samples, 18 of 510 tests; the same seeds as paper.yaml), each CSA time-scaled to I = 1e-3.
 #   mpirun -n 2 sgf-mc jobs/examples/paper-fraction-report/paper-fraction.yaml
 schema: 1

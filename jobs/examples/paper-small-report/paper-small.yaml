@@ -1,8 +1,8 @@
-# The paper's Monte Carlo study in minutes (issue 8): the shape of jobs/examples/paper.yaml (Ottawa
+# The paper's Monte Carlo study in minutes: the shape of jobs/examples/paper.yaml (Ottawa
 # F65, σ0 = 200 kPa, e0 = 0.608, COV 0 / 0.005 / 0.01 / 0.05 / 0.1, CSA 0.1 / 0.2 / 0.4 %, Table 1
 # parameters) with 600 particles instead of 3000, 6 realizations per level (10 at COV = 0.1) instead of
 # 30 (50), and the loading frequency raised until the largest CSA reaches I = 5e-3. Each of those
-# three choices makes the numbers noisier or biased (README.md, "The paper's Monte Carlo study"):
+# three choices makes the numbers noisier or biased (jobs/examples/paper-small-report/README.md):
 # this is the pipeline end to end, not the paper's result.
 #   mpirun -n 2 sgf-mc jobs/examples/paper-small.yaml && sgf-mc analyze paper-small.h5
 schema: 1
