@@ -1,4 +1,4 @@
-// Known answers for the Nelder–Mead calibration (METHOD.md §8): recovery of the parameters of a cheap
+// Known answers for the Nelder–Mead calibration (analysis/README.md §8): recovery of the parameters of a cheap
 // synthetic N_U model, bounds, the objective's terms by hand, failures and censoring kept finite, and
 // resume by replay: an interrupted run followed by a resumed one gives exactly the uninterrupted history.
 #include <gtest/gtest.h>

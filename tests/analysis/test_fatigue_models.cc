@@ -1,4 +1,4 @@
-// Known answers for the fatigue and degradation models (METHOD.md §6).
+// Known answers for the fatigue and degradation models (analysis/README.md §3–§4).
 #include <gtest/gtest.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>

@@ -1,4 +1,4 @@
-// Known answers for the Morris design and elementary-effects analysis (METHOD.md §7): the structure of
+// Known answers for the Morris design and elementary-effects analysis (analysis/README.md §7): the structure of
 // Morris's B* trajectories, Campolongo's distance and selection on hand-sized cases, exact indices of a
 // linear model, and the closed-form μ* of Sobol's g-function.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 namespace sgf {
 namespace {
 
-// The paper's five contact parameters (METHOD.md §7), stiffness on a log scale.
+// The paper's five contact parameters (analysis/README.md §7), stiffness on a log scale.
 std::vector<MorrisParameter> paperParameters() {
   return {{"k", 1e7, 5e7, true}, {"mu_deg", 10, 35}, {"eta_r", 0, 0.4}, {"alpha_r", 0, 3}, {"nu", 0.15, 0.3}};
 }

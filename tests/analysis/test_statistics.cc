@@ -1,4 +1,4 @@
-// Known answers for the analysis statistics (METHOD.md §6): descriptive statistics worked out by hand,
+// Known answers for the analysis statistics (analysis/README.md §2): descriptive statistics worked out by hand,
 // confidence intervals against t tables, the bootstrap against a binomial law, the log-normal MLE in
 // closed form, Kaplan–Meier against the Freireich 6-MP data, normality tests against published values
 // and scipy 1.10 (which wraps Royston's AS R94 Fortran in single precision, hence the tolerances),

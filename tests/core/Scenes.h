@@ -9,7 +9,7 @@
 
 namespace sgf::test {
 
-/// A frictional law with every part switched on or off as asked, other values as METHOD.md's defaults.
+/// A frictional law with every part switched on or off as asked, other values as core/README.md §2's defaults.
 inline ContactParams law(bool rolling = true, double frictionDeg = 15) {
   ContactParams p;
   p.rolling = rolling;

@@ -1,4 +1,4 @@
-// Consolidation to σ0 and e0 (METHOD.md §4) on small clouds; the Ottawa F65 cases are in test_sample_*.
+// Consolidation to σ0 and e0 (core/README.md §4) on small clouds; the Ottawa F65 cases are in test_sample_*.
 #include <gtest/gtest.h>
 
 #include "Consolidation.h"

@@ -1,4 +1,4 @@
-// Two-sphere known answers for the Cundall–Strack law (METHOD.md §2).
+// Two-sphere known answers for the Cundall–Strack law (core/README.md §2).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Partitioned scenes (issue 11): METIS parts, renumbering through stable ids, the owner-computes pair
+// Partitioned scenes (core/README.md §3): METIS parts, renumbering through stable ids, the owner-computes pair
 // loop with its second pass over cut contacts, and results that do not depend on the thread count.
 #include <gtest/gtest.h>
 

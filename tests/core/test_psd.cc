@@ -14,7 +14,7 @@
 namespace sgf {
 namespace {
 
-// shared/reference/ottawa_f65.yaml (io/materials/ottawa_f65.yaml): sieve size [mm] -> mass percent finer.
+// io/materials/ottawa_f65.yaml: sieve size [mm] -> mass percent finer.
 ParticleSizeDistribution ottawaF65() {
   const std::vector<double> mm = {0.0803, 0.0901, 0.1007, 0.1116, 0.1220, 0.1323, 0.1416, 0.1519, 0.1617, 0.1706,
                                   0.1821, 0.1938, 0.2062, 0.2200, 0.2291, 0.2505, 0.2709, 0.3043, 0.3364, 0.3667};
@@ -69,7 +69,7 @@ TEST(Psd, NumberCurveOfATwoIntervalTableByHand) {
   EXPECT_EQ(n.percentFiner()[2], 100.0);
 }
 
-// METHOD.md §1: the paper's Table 3 Cu values (1.61–1.97) match the curve read by number, about 1.76.
+// core/README.md §1: the paper's Table 3 Cu values (1.61–1.97) match the curve read by number, about 1.76.
 // This table gives Cu by number = 1.761 (the exact number curve between sieves: 1.766).
 TEST(Psd, OttawaF65ByNumberHasCuNear176) {
   const ParticleSizeDistribution n = ottawaF65().numberBased();

@@ -15,7 +15,7 @@
 namespace sgf {
 namespace {
 
-ParticleSizeDistribution ottawaF65() {  // shared/reference/ottawa_f65.yaml, sizes in mm
+ParticleSizeDistribution ottawaF65() {  // io/materials/ottawa_f65.yaml, sizes in mm
   const std::vector<double> mm = {0.0803, 0.0901, 0.1007, 0.1116, 0.1220, 0.1323, 0.1416, 0.1519, 0.1617, 0.1706,
                                   0.1821, 0.1938, 0.2062, 0.2200, 0.2291, 0.2505, 0.2709, 0.3043, 0.3364, 0.3667};
   const std::vector<double> p = {0.0,  0.7,  1.5,  2.5,  3.9,  6.4,  9.6,  14.4, 20.3, 26.8,

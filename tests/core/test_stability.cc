@@ -1,8 +1,8 @@
-// The stability matrix (issue 6): every case runs the whole method on a small sample (cloud →
+// The stability matrix (tests/core/stability.md): every case runs the whole method on a small sample (cloud →
 // consolidation to σ0 and e0 → a few strain-controlled cycles) at one extreme setting, and either
 // completes with finite results and a closed energy ledger (|imbalance| ≤ 1 % of the energy that flowed)
 // or stops with an sgf::Error naming what went wrong and the setting to change. Every loop is bounded by
-// steps. Each case prints one row of the stable-region table (README, "Numerical stability").
+// steps. Each case prints one row of the stable-region table (tests/core/stability.md).
 //
 // The known answers besides the ledger: Δt = c·min r·sqrt(2rρ/k_i)/D (D the rotational divisor), so
 // Δt ∝ 1/sqrt(k), ∝ sqrt(ρ), ∝ 1/sqrt(α_r) above υ·α_r = 0.6; a stiffness change books exactly the change

@@ -1,5 +1,5 @@
 // loadCampaign on good files: defaults filled in, units converted, paths resolved, and the plan's
-// cost estimate against METHOD.md §2's table.
+// cost estimate against core/README.md §2's table.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -74,7 +74,7 @@ TEST(Campaign, MinimalFileTakesEveryDefault) {
 
   EXPECT_EQ(s.test.csa, (std::vector<double>{0.001, 0.002, 0.004}));
   EXPECT_DOUBLE_EQ(s.test.frequency, 0.0083);
-  EXPECT_EQ(s.test.timeScaling, TimeScaling::Frequency);  // each CSA to I = 1e-3 (issue 17)
+  EXPECT_EQ(s.test.timeScaling, TimeScaling::Frequency);  // each CSA to I = 1e-3 (core/README.md §3)
   EXPECT_TRUE(s.test.scaleEachCsa);
   EXPECT_DOUBLE_EQ(s.test.targetInertialNumber, 1e-3);
   EXPECT_EQ(s.test.maxCycles, 200);
@@ -306,7 +306,7 @@ TEST(Campaign, ExamplesLoad) {
 }
 
 TEST(CampaignPlan, CostMatchesMethodTable) {
-  // METHOD.md §2: σ0 = 100 kPa, ρ = 1e13, r_min = 0.04 mm, c = 0.5, f = 0.0083 Hz.
+  // core/README.md §2: σ0 = 100 kPa, ρ = 1e13, r_min = 0.04 mm, c = 0.5, f = 0.0083 Hz.
   TempDir dir;
   const std::string paper = "test: {frequency_Hz: 0.0083}\n";  // the paper's own time scale
   const CampaignSpec pressure = load(dir, "schema: 1\n" + paper);
@@ -412,7 +412,7 @@ TEST(CampaignPlan, CellPolicies) {
   const CampaignSpec fixed = load(dir, "schema: 1\nsample: {cell_policy: fixed_cell, cell_size_mm: 4}\n");
   const CampaignPlan pf = planCampaign(fixed);
   EXPECT_TRUE(pf.particlesEstimated);
-  // METHOD.md §1: "about 17,000 Ottawa F65 grains" in a 4 mm cell; the bin estimate is rough.
+  // core/README.md §1: "about 17,000 Ottawa F65 grains" in a 4 mm cell; the bin estimate is rough.
   EXPECT_GT(pf.particles, 5000);
   EXPECT_LT(pf.particles, 40000);
   const CampaignSpec both =

@@ -68,7 +68,7 @@ add_test(NAME test_example_quick_end_to_end
 set_tests_properties(test_example_quick_end_to_end PROPERTIES LABELS regression TIMEOUT 1200 PROCESSORS 2
                      ENVIRONMENT "${SGF_MC_ROOT_ENV}")
 
-# Morris and calibrate campaigns (issue 9) through sgf-mc-fake under mpiexec -n 2.
+# Morris and calibrate campaigns through sgf-mc-fake under mpiexec -n 2.
 add_executable(test_mc_points test_points.cc)
 target_link_libraries(test_mc_points PRIVATE sgf_mc_fake GTest::gtest GTest::gtest_main)
 add_dependencies(test_mc_points sgf-mc-fake)
@@ -82,7 +82,7 @@ add_dependencies(test_mc_stopping sgf-mc-fake)
 gtest_discover_tests(test_mc_stopping PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
                      DISCOVERY_TIMEOUT 30)
 
-# Issue 11: 1 rank x 2 threads and 2 ranks x 1 thread write the same store (partitioned samples).
+# Partitioned samples: 1 rank x 2 threads and 2 ranks x 1 thread write the same store (partitioned samples).
 add_test(NAME test_mc_threads_farm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/threads_farm_test.sh $<TARGET_FILE:sgf-mc> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(test_mc_threads_farm PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Your own samples through the farm (issue 18): the shipped packing and its LAMMPS export (written by
+# Your own samples through the farm (sample.packing): the shipped packing and its LAMMPS export (written by
 # `triaxial --export-format lammps`) as a two-file sample.packing list, run on 2 ranks, kept as they
 # are. Checks that `check` names both formats, that both tests ran, that the store holds e, p and
 # Z before and after for each sample, and that a resume refuses a packing file changed since. Usage: packing_farm_test.sh SGF_MC SOURCE_DIR MPIEXEC

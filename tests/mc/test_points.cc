@@ -1,4 +1,4 @@
-// Parameter-point campaigns (issue 9) through the real farm and store with fake tasks: the Morris
+// Parameter-point campaigns (Morris, calibrate) through the real farm and store with fake tasks: the Morris
 // plan is the design with common random numbers and its points land in the store; a calibration on a
 // model with known parameters finds them, and one killed half-way resumes by replay to exactly the
 // history of an uninterrupted run.

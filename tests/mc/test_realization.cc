@@ -1,4 +1,4 @@
-// The DEM task end to end on Ottawa F65 (issue 4): the campaign's own sample generation and
+// The DEM task end to end on Ottawa F65: the campaign's own sample generation and
 // consolidation reach σ0 and e0; an unreachable e0 fails the realization with both void ratios named.
 #include <gtest/gtest.h>
 
@@ -44,7 +44,7 @@ TEST(Realization, UnreachableVoidRatioFailsTheRealizationNamingBoth) {
   EXPECT_TRUE(run.result().tests.empty());
 }
 
-// A sample cut into 3 METIS parts (issue 11): the task's result is the same bit for bit on 1 and 2
+// A sample cut into 3 METIS parts (core/README.md §3): the task's result is the same bit for bit on 1 and 2
 // threads, and when a 2-thread run is checkpointed mid-test and resumed on 1 thread.
 CampaignSpec partitioned(int threads) {
   const std::string text = "schema: 1\ncampaign: {name: parts, seed: 5}\nmaterial: {file: ottawa_f65}\n"
@@ -151,7 +151,7 @@ TEST(Realization, TestTimeStepFactorChangesTheTestOnly) {
   EXPECT_NEAR(b.tests.at(0).result.cycles.at(0).qMax / a.tests.at(0).result.cycles.at(0).qMax, 1.0, 0.01);
 }
 
-// ---- the user's own samples (sample.packing, issue 18) ------------------------------------------------
+// ---- the user's own samples (sample.packing) ----------------------------------------------------------
 
 std::string ownPacking(const std::string& contact, const std::string& consolidation, const std::string& extra = "") {
   return "schema: 1\ncampaign: {name: own}\nmaterial: {file: ottawa_f65}\n"

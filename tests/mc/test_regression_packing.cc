@@ -1,8 +1,8 @@
-// The regression tier (issue 18): a cyclic test on the shipped packing tests/data/packing-500.txt
+// The regression tier: a cyclic test on the shipped packing tests/data/packing-500.txt
 // (500 grains, kept as it is) with the fixed law of tests/data/regression-500.yaml, checked against
 // reference values recorded once (g++ 12, x86-64, -O2 Release, 2026-12) within a stated tolerance.
 //
-// Not a bit-equality test: bit-equality holds for one binary on one instruction set (DESIGN.md), and
+// Not a bit-equality test: bit-equality holds for one binary on one instruction set (core/README.md §6), and
 // another compiler, flag or CPU changes the round-off, from which the trajectory diverges slowly (a
 // granular packing is chaotic). The tolerance is set from that divergence: perturbing every centre by
 // a relative 1e-14 (round-off size) moved q_max by at most 0.05 % in cycle 1 and 1.2 kPa (about 1 % of

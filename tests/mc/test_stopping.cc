@@ -1,4 +1,4 @@
-// sample.target_standard_error (issue 6): the rule's known answers, and a campaign through the farm
+// sample.target_standard_error (analysis/README.md §9): the rule's known answers, and a campaign through the farm
 // that stops adding realizations, with the same analysis on 1 rank and on 3.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 11 end to end: a campaign whose samples are cut into 3 METIS parts, run as 1 rank bound to
+# Partitioned samples end to end: a campaign whose samples are cut into 3 METIS parts, run as 1 rank bound to
 # 2 cores (2 threads per task, `mpirun --map-by slot:PE=2`, as the job scripts do with SGF_THREADS)
 # and as 2 ranks of 1 thread. The stores must agree in every dataset but the wall times and the rank
 # count. Also `sgf-mc check --layout`. The runs are skipped (77) on a machine with fewer than 2 CPUs. Usage: threads_farm_test.sh SGF_MC MPIEXEC

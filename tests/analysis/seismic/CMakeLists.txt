@@ -1,4 +1,4 @@
-# Known answers for analysis/seismic (METHOD.md §9): beam modes, Winkler pile, p-y springs, the IEA
+# Known answers for analysis/seismic (analysis/seismic/README.md): beam modes, Winkler pile, p-y springs, the IEA
 # 15 MW model, Newmark energy, degradation identities; io/SeismicConfig's errors.
 sgf_unit_test(test_seismic_beam SOURCES test_beam.cc LIBS sgf_seismic LABELS unit)
 sgf_unit_test(test_seismic_springs SOURCES test_py_spring.cc LIBS sgf_seismic LABELS unit)

@@ -14,7 +14,8 @@
 namespace sgf {
 namespace {
 
-// ASTM E1049-85 worked example (shared/reference/rainflow_astm.yaml): [range, count].
+// ASTM E1049-85 §5.4.4 worked example (three-point method; the first and last points are reversals, the
+// residue counts as half cycles): [range, count].
 const std::vector<double> kAstmSeries{-2, 1, -3, 5, -1, 3, -4, 4, -2};
 const std::vector<std::pair<double, double>> kAstmCycles{{3, 0.5}, {4, 1.5}, {6, 0.5}, {8, 1.0}, {9, 0.5}};
 

@@ -14,7 +14,7 @@
 # alphaKr = 3 gives k_r = 3·k_t·r_a·r_b, etaRoll = 0.1 the cap 0.1·F_n·min(r), frictionAngle 15°.
 # Twisting: alphaKtw = 0 (no twisting stiffness, as ours by default; YADE still evaluates the term).
 # Differences that remain: YADE's shear increment and rotation of stored forces follow ScGeom
-# (ours: METHOD.md §2), YADE integrates the cell with H ← (I + L·Δt)·H (ours: exp(L·Δt)), and YADE
+# (ours: core/README.md §2), YADE integrates the cell with H ← (I + L·Δt)·H (ours: exp(L·Δt)), and YADE
 # keeps absolute velocities (the affine part is added when L changes, homoDeform = 2).
 #
 # Loading: by default a PyRunner (every step, placed before NewtonIntegrator) sets O.cell.velGrad to
