@@ -566,8 +566,9 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
   }
   t.frequency = m.number("frequency_Hz", 0.0083, Range::positive(1e6, "Hz"));
   // The default loading (chosen by the full-size error study, jobs/examples/convergence-report/): each
-  // CSA time-scaled on its own to I = 1e-3, within 2.2 % of the paper's time scale on N_U, CSR and θ at a quarter of its cost. A campaign that names
-  // its frequency and no scaling runs at that frequency, as written.
+  // CSA time-scaled on its own to I = 1e-3, within 2.2 % of the paper's time scale on N_U, CSR and θ
+  // at a quarter of its cost. A campaign that names its frequency and no scaling runs at that
+  // frequency, as written.
   const int scalingDefault = m.has("frequency_Hz") ? 0 : 1;
   t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", scalingDefault, {"none", "frequency", "density"}));
   t.targetInertialNumber = m.number("target_inertial_number", 1e-3, Range::positive(1));

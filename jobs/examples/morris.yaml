@@ -40,7 +40,7 @@ morris:
   trajectories: 50
   levels: 6
   seeds: 1
-  parameters:                   # the paper's ranges (analysis/README.md §7; υ's is a reading: the paper's is garbled)
+  parameters:                   # the paper's ranges (analysis/README.md §7; υ's is read, the paper's is garbled)
     - {name: k_per_m, lo: 1.0e7, hi: 5.0e7}
     - {name: friction_deg, lo: 10, hi: 35}
     - {name: eta_r, lo: 0, hi: 0.4}

@@ -100,7 +100,8 @@ TEST(Store, CreatedAtItsFinalSizeAndAcceptedAsTheCampaignsOwn) {
 }
 
 TEST(Store, AStoreWithoutTheBeforeAndAfterDatasetsStillOpensResumesAndReads) {
-  // Stores made before imported packings (sample.packing) were added have no /consolidation/{coordination,*_before,as_is}.
+  // Stores made before imported packings (sample.packing) were added have no
+  // /consolidation/{coordination,*_before,as_is}.
   Fixture f;
   createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
   {

@@ -1,4 +1,4 @@
-# The LEAP calibration curve (core/README.md, "Calibration"): Ottawa F65 at σ0 = 100 kPa, e0 = 0.608, with
+# The LEAP calibration curve (analysis/README.md §8): Ottawa F65 at σ0 = 100 kPa, e0 = 0.608, with
 # the calibrated law ottawa_f65_leap, ~3000 particles, six samples whose seeds the calibration did not
 # use, at the three LEAP amplitudes (laboratory: N_U = 4.87, 14 and 97 cycles at 0.2, 0.1 and 0.05 %).
 # Each CSA is time-scaled on its own to an inertial number of 1e-3 (the calibration's own setting).
