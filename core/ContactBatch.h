@@ -21,13 +21,13 @@ namespace sgf {
 
 struct ContactBatch {
   static constexpr int kSize = 64;
-  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², radii, and the stored shear force and
-  // rolling and twisting moments.
+  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², and the stored shear force and rolling
+  // and twisting moments.
   double bx[kSize], by[kSize], bz[kSize], d2[kSize];
-  double ri[kSize], rj[kSize];
-  // The two particles of each pair, and the particle arrays the law reads their springs, velocities and
-  // angular velocities from (x, y, z interleaved): read in place, not copied into the batch.
+  // The two particles of each pair, and the particle arrays the law reads their radii, springs,
+  // velocities and angular velocities from (x, y, z interleaved): read in place, not copied into the batch.
   std::int32_t ii[kSize], jj[kSize];
+  const double* r = nullptr;
   const double* k = nullptr;
   const double* v = nullptr;
   const double* w = nullptr;
@@ -88,18 +88,18 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
 #endif
   for (int m = 0; m < n; ++m) {
     const std::int32_t i = ii[m], j = jj[m];
-    const double ki_ = k[i], kj_ = k[j];
+    const double ri_ = r[i], rj_ = r[j], ki_ = k[i], kj_ = k[j];
     const double vix_ = v[3 * i], viy_ = v[3 * i + 1], viz_ = v[3 * i + 2];
     const double vjx_ = v[3 * j], vjy_ = v[3 * j + 1], vjz_ = v[3 * j + 2];
     const double wix_ = w[3 * i], wiy_ = w[3 * i + 1], wiz_ = w[3 * i + 2];
     const double wjx_ = w[3 * j], wjy_ = w[3 * j + 1], wjz_ = w[3 * j + 2];
     const double dist = std::sqrt(d2[m]);
     const double nx = bx[m] / dist, ny = by[m] / dist, nz = bz[m] / dist;
-    const double reach = ri[m] + rj[m];
+    const double reach = ri_ + rj_;
     const double overlap = reach - dist;
     const double kn = sf * ki_ * kj_ / (ki_ + kj_);
     const double fn = kn * overlap;
-    const double ai = ri[m] - 0.5 * overlap, aj = rj[m] - 0.5 * overlap;
+    const double ai = ri_ - 0.5 * overlap, aj = rj_ - 0.5 * overlap;
 
     // Relative velocity of j's material point against i's at the contact point.
     const double ax = aj * wjx_ + ai * wix_, ay = aj * wjy_ + ai * wiy_, az = aj * wjz_ + ai * wiz_;
@@ -139,10 +139,10 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
 
     if constexpr (Rolling || Twisting) {
       const double wrx = wjx_ - wix_, wry = wjy_ - wiy_, wrz = wjz_ - wiz_;
-      const double rmin = rj[m] < ri[m] ? rj[m] : ri[m];  // std::min(ri, rj)
+      const double rmin = rj_ < ri_ ? rj_ : ri_;  // std::min(ri, rj)
       const double capArm = fn * rmin;
       if constexpr (Rolling) {
-        const double kr = alphaR * kt * ri[m] * rj[m];
+        const double kr = alphaR * kt * ri_ * rj_;
         double stx2 = mx[m], sty2 = my[m], stz2 = mz[m];
         batch::rotateIntoPlane(stx2, sty2, stz2, nx, ny, nz);
         const double wn = wrx * nx + wry * ny + wrz * nz;
@@ -154,7 +154,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
         mz[m] = mrz;
       }
       if constexpr (Twisting) {
-        const double ktw = alphaTw * kt * ri[m] * rj[m];
+        const double ktw = alphaTw * kt * ri_ * rj_;
         const double twist = (wrx * nx + wry * ny + wrz * nz) * dt;
         const double before = mt[m];
         double t = before - ktw * twist;

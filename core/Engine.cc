@@ -59,6 +59,28 @@ SGF_BATCH_CLONES double dampedUpdate(double* __restrict vel, const double* __res
   }
   return ((work[0] + work[1]) + (work[2] + work[3])) * halfDt;
 }
+
+// The position update in a cell whose H is diagonal (every triaxial test and isotropic compression):
+// the same products as the matrix form without its terms of zero, so the same doubles (up to the sign
+// of a zero), over the particles' components in one loop the compiler vectorises.
+SGF_BATCH_CLONES void advanceDiagonal(double* __restrict s, double* __restrict x, double* __restrict disp2,
+                                      const double* __restrict v, const double* __restrict s0, std::size_t n,
+                                      const double* h, const double* hInv, double dt) {
+  const double h0 = h[0], h1 = h[1], h2 = h[2], g0 = hInv[0], g1 = hInv[1], g2 = hInv[2];
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = 3 * i;
+    const double s0x = s[k] + g0 * (v[k] * dt), s0y = s[k + 1] + g1 * (v[k + 1] * dt),
+                 s0z = s[k + 2] + g2 * (v[k + 2] * dt);
+    s[k] = s0x;
+    s[k + 1] = s0y;
+    s[k + 2] = s0z;
+    x[k] = h0 * s0x;
+    x[k + 1] = h1 * s0y;
+    x[k + 2] = h2 * s0z;
+    const double dx = h0 * (s0x - s0[k]), dy = h1 * (s0y - s0[k + 1]), dz = h2 * (s0z - s0[k + 2]);
+    disp2[i] = (dx * dx + dy * dy) + dz * dz;
+  }
+}
 }  // namespace
 
 Engine::Engine(const PeriodicCell& cell, const EngineSettings& settings, const ContactParams& law)
@@ -361,10 +383,24 @@ void Engine::advancePositions(std::size_t lo, std::size_t hi, double dt, PartSum
   const Mat3& h = cell_.h();
   const Mat3& hInv = cell_.hInverse();
   double maxDisp2 = 0;
-  for (std::size_t i = lo; i < hi; ++i) {
-    p_.s[i] += hInv * (p_.v[i] * dt);
-    p_.x[i] = h * p_.s[i];
-    maxDisp2 = std::max(maxDisp2, (h * (p_.s[i] - list_.s0[i])).squaredNorm());
+  const bool diagonal = h(0, 1) == 0 && h(0, 2) == 0 && h(1, 0) == 0 && h(1, 2) == 0 && h(2, 0) == 0 && h(2, 1) == 0 &&
+                        hInv(0, 1) == 0 && hInv(0, 2) == 0 && hInv(1, 0) == 0 && hInv(1, 2) == 0 && hInv(2, 0) == 0 &&
+                        hInv(2, 1) == 0;
+  if (diagonal) {
+    constexpr std::size_t kChunk = 256;  // displacements per pass, on the stack
+    double disp2[kChunk];
+    const double hd[3] = {h(0, 0), h(1, 1), h(2, 2)}, gd[3] = {hInv(0, 0), hInv(1, 1), hInv(2, 2)};
+    for (std::size_t a = lo; a < hi; a += kChunk) {
+      const std::size_t n = std::min(kChunk, hi - a);
+      advanceDiagonal(flat(p_.s, a), flat(p_.x, a), disp2, flat(p_.v, a), flat(list_.s0, a), n, hd, gd, dt);
+      for (std::size_t m = 0; m < n; ++m) maxDisp2 = std::max(maxDisp2, disp2[m]);
+    }
+  } else {
+    for (std::size_t i = lo; i < hi; ++i) {
+      p_.s[i] += hInv * (p_.v[i] * dt);
+      p_.x[i] = h * p_.s[i];
+      maxDisp2 = std::max(maxDisp2, (h * (p_.s[i] - list_.s0[i])).squaredNorm());
+    }
   }
   sums.maxDisp2 = maxDisp2;
 }
@@ -568,8 +604,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   ContactBatch batch;  // on the stack: one per thread of a partitioned scene
   constexpr int kSize = ContactBatch::kSize;
   std::int32_t slotOf[kSize];
-  Vec3* fjOf[kSize];
-  Vec3* tjOf[kSize];
+  std::int32_t cutOf[kSize];  // partitioned: the pair's cut slot, or −1 for a partner in this part
 
   Mat3 moment = Mat3::Zero();
   double friction = 0, rollingLoss = 0;
@@ -589,34 +624,41 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         fi.setZero();
         ti.setZero();
       }
-      const std::int32_t c = slotOf[m];
+      const std::int32_t c = slotOf[m], j = batch.jj[m];
+      Vec3* fj = force + j;
+      Vec3* tj = torque + j;
+      if constexpr (Partitioned) {
+        if (cutOf[m] >= 0) {
+          fj = cutForce + cutOf[m];
+          tj = cutTorque + cutOf[m];
+        }
+      }
       shear[c] = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
       friction += batch.friction[m];
       const Vec3 f(batch.fx[m], batch.fy[m], batch.fz[m]);
       fi -= f;
-      *fjOf[m] += f;
+      *fj += f;
       ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);
-      *tjOf[m] += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
+      *tj += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
       if constexpr (Rolling) {
         const Vec3 mr(batch.mx[m], batch.my[m], batch.mz[m]);
         rollingLoss += batch.rollingLoss[m];
         rolling[c] = mr;
         ti -= mr;
-        *tjOf[m] += mr;
+        *tj += mr;
       }
       if constexpr (Twisting) {
         const Vec3 mt(batch.twx[m], batch.twy[m], batch.twz[m]);
         rollingLoss += batch.twistingLoss[m];
         twisting[c] = batch.mt[m];
         ti -= mt;
-        *tjOf[m] += mt;
+        *tj += mt;
       }
       for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.moment[e][m];
     }
   };
 
-  // The rest of a batch's inputs, once its touching pairs are known: loads without a data-dependent
-  // branch between them, so they overlap.
+  batch.r = r;
   batch.k = k;
   batch.v = v->data();
   batch.w = w->data();
@@ -641,15 +683,13 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
     const std::int32_t end = rowStart[i + 1];
     for (std::int32_t c = rowStart[i]; c < end; ++c) {
       const std::int32_t j = partner[c];
-      Vec3* fj = force + j;
-      Vec3* tj = torque + j;
       if constexpr (Partitioned) {
+        cutOf[n] = -1;
         if (static_cast<std::size_t>(j) >= hi) {
-          fj = cutForce + slot;
-          tj = cutTorque + slot;
+          cutOf[n] = static_cast<std::int32_t>(slot);
+          cutForce[slot].setZero();
+          cutTorque[slot].setZero();
           ++slot;
-          fj->setZero();
-          tj->setZero();
         }
       }
       const Vec3 branch = x[j] + shifts[shift[c]] - xi;
@@ -665,10 +705,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       slotOf[n] = c;
       batch.ii[n] = static_cast<std::int32_t>(i);
       batch.jj[n] = j;
-      fjOf[n] = fj;
-      tjOf[n] = tj;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;
-      batch.ri[n] = ri; batch.rj[n] = rj;
       n += touches;
       if (n == kSize) {
         contacts += static_cast<std::size_t>(n);

@@ -65,18 +65,19 @@ PairOutput reference(const PairInput& in, const CundallStrackConstants& law, dou
   return out;
 }
 
-// The particle arrays of a batch: pair m joins particles 2m and 2m + 1, and the law reads their springs,
-// velocities and angular velocities from these arrays, as the engine's pair loop hands it its own.
+// The particle arrays of a batch: pair m joins particles 2m and 2m + 1, and the law reads their radii,
+// springs, velocities and angular velocities from these arrays, as the engine's pair loop hands it its own.
 struct ParticleArrays {
-  std::vector<double> k, v, w;
-  explicit ParticleArrays(int n) : k(2 * n), v(6 * n), w(6 * n) {}
+  std::vector<double> r, k, v, w;
+  explicit ParticleArrays(int n) : r(2 * n), k(2 * n), v(6 * n), w(6 * n) {}
 };
 
 void load(ContactBatch& b, ParticleArrays& a, int m, const PairInput& in) {
   b.bx[m] = in.branch[0]; b.by[m] = in.branch[1]; b.bz[m] = in.branch[2]; b.d2[m] = in.branch.squaredNorm();
-  b.ri[m] = in.ri; b.rj[m] = in.rj;
   b.ii[m] = 2 * m;
   b.jj[m] = 2 * m + 1;
+  a.r[2 * m] = in.ri;
+  a.r[2 * m + 1] = in.rj;
   a.k[2 * m] = in.ki;
   a.k[2 * m + 1] = in.kj;
   for (int d = 0; d < 3; ++d) {
@@ -85,6 +86,7 @@ void load(ContactBatch& b, ParticleArrays& a, int m, const PairInput& in) {
     a.w[6 * m + d] = in.wi[d];
     a.w[6 * m + 3 + d] = in.wj[d];
   }
+  b.r = a.r.data();
   b.k = a.k.data();
   b.v = a.v.data();
   b.w = a.w.data();
