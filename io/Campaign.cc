@@ -601,6 +601,7 @@ void readNumerics(const MapReader& root, NumericsSpec& n) {
   n.density = m.number("density_kg_m3", 1e13, Range::closed(100, 1e20, "kg/m^3"));
   n.damping = m.number("damping", 0.2, Range{0, 1, false, true, ""});
   n.timeStepFactor = m.number("time_step_factor", 0.5, kTimeStepFactorRange);
+  n.timeStepFactorGiven = m.has("time_step_factor");
   n.fixedTimeStep = m.number("fixed_time_step_s", 0, Range::closed(0, 1e6, "s"));
   n.skinFactor = m.number("skin_factor", 0.3, Range::positive(2));
   n.inertialLimit = m.number("inertial_limit", 1e-3, Range::positive(1));
@@ -961,7 +962,8 @@ EngineSettings engineSettings(const CampaignSpec& spec) {
 }
 
 double testTimeStepFactor(const CampaignSpec& spec) {
-  return spec.test.timeStepFactor > 0 ? spec.test.timeStepFactor : spec.numerics.timeStepFactor;
+  if (spec.test.timeStepFactor > 0) return spec.test.timeStepFactor;
+  return spec.numerics.timeStepFactorGiven ? spec.numerics.timeStepFactor : kDefaultTestTimeStepFactor;
 }
 
 int taskThreads(const CampaignSpec& spec) {
@@ -1077,7 +1079,10 @@ CampaignSpec withPoint(const CampaignSpec& spec, const std::vector<double>& valu
     else if (n == "alpha_r") s.contact.alphaR = v;
     else if (n == "shear_ratio") s.contact.shearRatio = v;
     else if (n == "damping") s.numerics.damping = v;
-    else if (n == "time_step_factor") s.numerics.timeStepFactor = v;
+    else if (n == "time_step_factor") {
+      s.numerics.timeStepFactor = v;
+      s.numerics.timeStepFactorGiven = true;
+    }
     else if (n == "test_time_step_factor") s.test.timeStepFactor = v;
     else if (n == "target_inertial_number") s.test.targetInertialNumber = v;
     else if (n == "particles") s.sample.particles = static_cast<std::int64_t>(v);

@@ -149,13 +149,14 @@ struct CyclicTestSpec {
   double pressureRatio = 0.05;            // p/p0 [-]
   NuCriterion nuCriterion = NuCriterion::Degradation;
   bool fractionalNu = true;               // N_U interpolated between cycles
-  double timeStepFactor = 0;              // c during the cyclic test [-]; 0 = numerics.time_step_factor
+  double timeStepFactor = 0;              // c during the cyclic test [-]; 0 = the default (testTimeStepFactor)
 };
 
 struct NumericsSpec {
   double density = 1e13;                  // ρ [kg/m³] (density scaling)
   double damping = 0.2;                   // local non-viscous damping [-]
-  double timeStepFactor = 0.5;            // c [-]
+  double timeStepFactor = 0.5;            // c [-] of the consolidation (and of the test, when given)
+  bool timeStepFactorGiven = false;       // the campaign names it (then the test follows it by default)
   double fixedTimeStep = 0;               // [s]; 0 = the critical-step estimate
   double skinFactor = 0.3;                // Verlet skin / mean radius [-]
   double inertialLimit = 1e-3;            // largest quasi-static inertial number [-]
@@ -322,7 +323,12 @@ EngineSettings engineSettings(const CampaignSpec& spec);
 /// The threads a task of this campaign runs a partitioned sample on in this process: numerics.threads,
 /// or under auto the CPUs of the process's affinity mask (one-part samples always run on one).
 int taskThreads(const CampaignSpec& spec);
-/// c during the cyclic test: test.time_step_factor, or numerics.time_step_factor when it is not given.
+/// c during the cyclic test when neither test.time_step_factor nor numerics.time_step_factor is given:
+/// the full-size error study (jobs/examples/convergence-test-c-report/) found c = 0.5 and 0.8 within
+/// 0.6 % of c = 0.25 on N_U, CSR and θ; 0.7 keeps a fifth of margin below the measured stable bound 0.85.
+inline constexpr double kDefaultTestTimeStepFactor = 0.7;
+/// c during the cyclic test: test.time_step_factor; else numerics.time_step_factor if the campaign gives
+/// it (a campaign that lowers c for stability lowers it everywhere); else kDefaultTestTimeStepFactor.
 double testTimeStepFactor(const CampaignSpec& spec);
 /// The target PSD (sizes in m).
 ParticleSizeDistribution targetPsd(const CampaignSpec& spec);

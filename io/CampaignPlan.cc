@@ -340,8 +340,9 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   o << "  cost:          time step " << num(plan.timeStep) << " s ("
     << (n.fixedTimeStep > 0 ? std::string("fixed")
                             : "c " + num(testTimeStepFactor(spec)) +
-                                  (t.timeStepFactor > 0 ? " in the test, " + num(n.timeStepFactor) + " in the consolidation"
-                                                        : std::string()) +
+                                  (testTimeStepFactor(spec) != n.timeStepFactor
+                                       ? " in the test, " + num(n.timeStepFactor) + " in the consolidation"
+                                       : std::string()) +
                                   ", r_min " + num(plan.minRadius * 1e3) + " mm")
     << "), " << count(plan.stepsPerCycle) << " steps per cycle" << (t.scaleEachCsa ? " (mean over the CSAs)" : "")
     << "\n";

@@ -127,6 +127,17 @@ TEST(Realization, CalibratedLawLiquefiesASmallSampleAt04PercentWithinItsBand) {
 
 // test.time_step_factor changes c in the cyclic test only: the consolidation is the same to the bit, and a
 // cycle takes 1/c as many steps (what lets a convergence ladder on c pair its rungs sample by sample).
+// Without it the test runs at 0.7, or at numerics.time_step_factor when the campaign gives that.
+TEST(Realization, TestTimeStepFactorDefaultsTo07UnlessTheCampaignGivesC) {
+  const auto c = [](const std::string& sections) {
+    return testTimeStepFactor(parseCampaign("c.yaml", "schema: 1\n" + sections));
+  };
+  EXPECT_EQ(c(""), 0.7);
+  EXPECT_EQ(c("numerics: {time_step_factor: 0.4}\n"), 0.4);
+  EXPECT_EQ(c("numerics: {time_step_factor: 0.4}\ntest: {time_step_factor: 0.3}\n"), 0.3);
+  EXPECT_EQ(c("test: {time_step_factor: 0.8}\n"), 0.8);
+}
+
 TEST(Realization, TestTimeStepFactorChangesTheTestOnly) {
   const auto spec = [](const std::string& testC) {
     return parseCampaign("c.yaml", "schema: 1\ncampaign: {name: c, seed: 2}\nmaterial: {file: ottawa_f65}\n"
@@ -134,8 +145,8 @@ TEST(Realization, TestTimeStepFactorChangesTheTestOnly) {
                                    "consolidation: {sigma0_kPa: 100, e0: 0.62}\n"
                                    "test: {csa_percent: [0.4], max_cycles: 1, cycles_after_first: 0" + testC + "}\n");
   };
-  RealizationRun same(spec(""), TaskKey{0, 0, 0, {}});
-  RealizationRun half(spec(", time_step_factor: 0.25"), TaskKey{0, 0, 0, {}});
+  RealizationRun same(spec(""), TaskKey{0, 0, 0, {}});  // 0.7
+  RealizationRun half(spec(", time_step_factor: 0.35"), TaskKey{0, 0, 0, {}});
   for (RealizationRun* run : {&same, &half})
     while (!run->advance(50000)) {
     }
