@@ -29,8 +29,10 @@ endforeach()
 # ParaView export of samples.
 target_sources(sgf_io PRIVATE VtkExport.cc)
 
-# The campaign store (HDF5, parallel) and task checkpoints.
+# The campaign store (HDF5, parallel) and task checkpoints; zlib for the store's CRC-32 checksums.
 target_sources(sgf_io PRIVATE Hdf5.cc Store.cc Checkpoint.cc)
+find_package(ZLIB REQUIRED)
+target_link_libraries(sgf_io PRIVATE ZLIB::ZLIB)
 
 # Tables of the analysis stage, and the store's /analysis group.
 target_sources(sgf_io PRIVATE ResultTable.cc AnalysisStore.cc)

@@ -8,26 +8,11 @@
 #include <vector>
 
 #include "Error.h"
+#include "Hdf5.h"
 
 namespace sgf {
 
 namespace {
-
-// HDF5 prints its error stack to stderr by default; a probe of a foreign file is not an HDF5 error.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
 
 class Handle {
  public:
@@ -91,7 +76,7 @@ StoreState inspectStore(const CampaignSpec& spec) {
   if (S_ISDIR(st.st_mode))
     badInput(store + ": the store path of campaign " + spec.sourcePath + " is a directory; accepted: " + accepted);
 
-  const QuietHdf5 quiet;
+  const h5::Quiet quiet;  // a probe of a foreign file is not an HDF5 error
   const htri_t isHdf5 = S_ISREG(st.st_mode) ? H5Fis_hdf5(store.c_str()) : 0;
   if (isHdf5 < 0)
     badInput(store + ": the store path of campaign " + spec.sourcePath +
@@ -101,9 +86,11 @@ StoreState inspectStore(const CampaignSpec& spec) {
              "; accepted: " + accepted);
 
   const Handle file(H5Fopen(store.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.ok())
-    badInput(store + ": an HDF5 file that cannot be opened for reading (campaign " + spec.sourcePath +
-             "); accepted: " + accepted);
+  if (!file.ok()) {
+    const std::string cause = h5::errorCause();
+    badInput(store + ": an HDF5 file that cannot be opened for reading (" + (cause.empty() ? "" : cause + "; ") +
+             "campaign " + spec.sourcePath + "); accepted: " + accepted);
+  }
   std::string text;
   if (!readStringAttribute(file.get(), kCampaignYamlAttribute, text))
     badInput(store + ": an HDF5 file without a string attribute '" + kCampaignYamlAttribute +

@@ -4,6 +4,28 @@
 
 namespace sgf::h5 {
 
+void silenceLibrary() {
+  static const bool once = [] {
+    H5dont_atexit();  // must precede every other call; MPI_Finalize still closes the library
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)once;
+}
+
+std::string errorCause() {
+  std::string cause;
+  const auto innermost = [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+    if (e->desc && *e->desc) *static_cast<std::string*>(out) = e->desc;
+    return 0;
+  };
+  // Downward walks from the API call to the origin: the last description seen is the cause.
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, innermost, &cause);
+  for (char& c : cause)
+    if (c == '\n' || c == '\r') c = ' ';
+  return cause;
+}
+
 bool readStringAttribute(hid_t object, const char* name, std::string& out) {
   if (H5Aexists(object, name) <= 0) return false;
   const Id a = attribute(H5Aopen(object, name, H5P_DEFAULT));

@@ -54,19 +54,31 @@ inline Id type(hid_t id) { return {id, H5Tclose}; }
 inline Id plist(hid_t id) { return {id, H5Pclose}; }
 inline Id attribute(hid_t id) { return {id, H5Aclose}; }
 
-/// Throws Error(Runtime) "HDF5: <what>" when an id or a status is negative.
+/// The innermost message of HDF5's current error stack ("" when empty): the cause, e.g. "incorrect
+/// metadata checksum after all read attempts", in one line.
+std::string errorCause();
+
+/// Throws Error(Runtime) "HDF5: <what>[: <cause>]" when an id or a status is negative.
 inline hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw Error(ErrorKind::Runtime, "HDF5: " + what);
+  if (id < 0) {
+    const std::string cause = errorCause();
+    throw Error(ErrorKind::Runtime, "HDF5: " + what + (cause.empty() ? "" : ": " + cause));
+  }
   return id;
 }
-inline void checkStatus(herr_t status, const std::string& what) {
-  if (status < 0) throw Error(ErrorKind::Runtime, "HDF5: " + what);
-}
+inline void checkStatus(herr_t status, const std::string& what) { check(status < 0 ? -1 : 0, what); }
+
+/// Once per process, before the library's first use: HDF5 prints its error stack for every failing
+/// call, and at exit it prints "infinite loop closing library" with a line of its internal state when
+/// a damaged file left objects it cannot close. sgf-mc reports every failure itself in one line, and
+/// closes every file it opens (RAII), so neither print is needed.
+void silenceLibrary();
 
 /// Silences HDF5's error stack printing while alive (our own messages say what failed).
 class Quiet {
  public:
   Quiet() {
+    silenceLibrary();
     H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }

@@ -5,15 +5,22 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <limits>
+#include <chrono>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
+#include <thread>
 
 #include "CampaignStoreCheck.h"
 #include "Hdf5.h"
@@ -24,8 +31,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-enum class Kind { F64, I64, U64, I32, I8, U8, Str };
-enum class Dim { T, TS, TC, TCK, TP, L, LS, C, S, One };
+enum class Kind { F64, I64, U64, I32, U32, I8, U8, Str };
+enum class Dim { T, TS, TC, TCK, TP, TD, L, LS, C, S, One };
+
+// A row's checksum is taken over the bytes a task hands to HDF5, which are the file's bytes only
+// when the file's little-endian types need no conversion.
+static_assert(std::endian::native == std::endian::little, "the store's checksums assume a little-endian host");
 
 struct Def {
   const char* path;
@@ -58,6 +69,7 @@ const std::vector<Def>& schema() {
       {"/tasks/steps", Kind::U64, Dim::T, "steps", "DEM steps of the task"},
       {"/tasks/tests_run", Kind::I32, Dim::T, "-", "tests the task ran (CSAs in order)"},
       {"/tasks/parameters", Kind::F64, Dim::TP, "-", "the task's parameter point, in the units of its keys (attribute parameter_names)"},
+      {"/tasks/checksum", Kind::U32, Dim::TD, "-", "CRC-32 (zlib) of the task's row of each dataset named in attribute datasets; written just before the status"},
       // The sample.
       {"/sample/particles", Kind::I64, Dim::T, "-", "particle count N"},
       {"/sample/scale_factor", Kind::F64, Dim::T, "-", "size scale s of fixed_cell_and_count, else 1"},
@@ -149,6 +161,31 @@ const Def& def(const std::string& path) {
   return *it->second;
 }
 
+bool perTask(Dim d) { return d == Dim::T || d == Dim::TS || d == Dim::TC || d == Dim::TCK || d == Dim::TP; }
+
+// Written once at creation from the plan, never by a task: each carries its whole CRC-32 as an attribute.
+bool planDataset(const Def& d) {
+  static const std::set<std::string> planColumns = {"/tasks/cov_index",    "/tasks/realization", "/tasks/cov",
+                                                    "/tasks/expected_cost", "/tasks/seed_psd",    "/tasks/seed_radii",
+                                                    "/tasks/seed_placement"};
+  return d.dim == Dim::L || d.dim == Dim::LS || d.dim == Dim::C || d.dim == Dim::S || planColumns.count(d.path) > 0;
+}
+
+// The datasets a task writes, in the column order of /tasks/checksum.
+const std::vector<std::string>& taskColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> v;
+    for (const Def& d : schema())
+      if (perTask(d.dim) && !planDataset(d)) v.push_back(d.path);
+    return v;
+  }();
+  return columns;
+}
+
+std::uint32_t crc32Of(const unsigned char* data, std::size_t bytes) {
+  return static_cast<std::uint32_t>(::crc32_z(::crc32_z(0, nullptr, 0), data, bytes));
+}
+
 std::vector<hsize_t> dims(Dim d, const StoreLayout& l) {
   const auto T = static_cast<hsize_t>(l.tasks), C = static_cast<hsize_t>(l.csaCount),
              K = static_cast<hsize_t>(l.cycleCap), S = static_cast<hsize_t>(l.sieveCount),
@@ -159,6 +196,7 @@ std::vector<hsize_t> dims(Dim d, const StoreLayout& l) {
     case Dim::TC: return {T, C};
     case Dim::TCK: return {T, C, K};
     case Dim::TP: return {T, P};
+    case Dim::TD: return {T, static_cast<hsize_t>(taskColumns().size())};
     case Dim::L: return {L};
     case Dim::LS: return {L, S};
     case Dim::C: return {C};
@@ -174,6 +212,7 @@ h5::Id fileType(Kind k) {
     case Kind::I64: return h5::type(H5Tcopy(H5T_STD_I64LE));
     case Kind::U64: return h5::type(H5Tcopy(H5T_STD_U64LE));
     case Kind::I32: return h5::type(H5Tcopy(H5T_STD_I32LE));
+    case Kind::U32: return h5::type(H5Tcopy(H5T_STD_U32LE));
     case Kind::I8: return h5::type(H5Tcopy(H5T_STD_I8LE));
     case Kind::U8: return h5::type(H5Tcopy(H5T_STD_U8LE));
     case Kind::Str: return h5::fixedString(kStoreReasonLength);
@@ -187,11 +226,40 @@ hid_t memType(Kind k) {
     case Kind::I64: return H5T_NATIVE_INT64;
     case Kind::U64: return H5T_NATIVE_UINT64;
     case Kind::I32: return H5T_NATIVE_INT32;
+    case Kind::U32: return H5T_NATIVE_UINT32;
     case Kind::I8: return H5T_NATIVE_INT8;
     case Kind::U8: return H5T_NATIVE_UINT8;
     case Kind::Str: return H5I_INVALID_HID;  // the file type itself
   }
   return H5I_INVALID_HID;
+}
+
+std::size_t elementSize(Kind k) {
+  switch (k) {
+    case Kind::F64: case Kind::I64: case Kind::U64: return 8;
+    case Kind::I32: case Kind::U32: return 4;
+    case Kind::I8: case Kind::U8: return 1;
+    case Kind::Str: return kStoreReasonLength;
+  }
+  return 1;
+}
+
+// A whole dataset's bytes in its file type: what the checksums cover.
+std::vector<unsigned char> readBytes(hid_t ds, const std::string& name, hid_t dxpl) {
+  const h5::Id t = h5::type(h5::check(H5Dget_type(ds), "get the type of " + name));
+  hsize_t n = 1;
+  for (hsize_t d : h5::extent(ds)) n *= d;
+  std::vector<unsigned char> v(n * H5Tget_size(t.get()));
+  if (n) h5::checkStatus(H5Dread(ds, t.get(), H5S_ALL, H5S_ALL, dxpl, v.data()), "read " + name);
+  return v;
+}
+
+std::vector<double> readDoubles(hid_t ds, const std::string& name, hid_t dxpl) {
+  hsize_t n = 1;
+  for (hsize_t d : h5::extent(ds)) n *= d;
+  std::vector<double> v(n);
+  if (n) h5::checkStatus(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, dxpl, v.data()), "read " + name);
+  return v;
 }
 
 // The format bounds of every store: [1.8, 1.8]. HDF5 1.10 with the latest bounds (1.10) writes
@@ -293,9 +361,9 @@ StoreInfo readInfo(hid_t file, const std::string& path) {
   };
   need("campaign_yaml", info.campaignYaml);
   info.schemaVersion = needInt("schema_version");
-  if (info.schemaVersion != kStoreSchemaVersion)
+  if (info.schemaVersion < kStoreOldestSchemaVersion || info.schemaVersion > kStoreSchemaVersion)
     badInput(path + ": a store of schema version " + std::to_string(info.schemaVersion) + "; this sgf-mc reads " +
-             std::to_string(kStoreSchemaVersion));
+             std::to_string(kStoreOldestSchemaVersion) + " to " + std::to_string(kStoreSchemaVersion));
   need("campaign_name", info.campaignName);
   need("sgf_version", info.version);
   need("git_revision", info.gitRevision);
@@ -333,8 +401,12 @@ bool addedLater(const std::string& path) {
 std::map<std::string, h5::Id> openDatasets(hid_t file, const StoreInfo& info, const std::string& path) {
   std::map<std::string, h5::Id> out;
   for (const Def& d : schema()) {
-    const bool missing = H5Lexists(file, d.path, H5P_DEFAULT) <= 0 || H5Oexists_by_name(file, d.path, H5P_DEFAULT) <= 0;
+    const htri_t link = H5Lexists(file, d.path, H5P_DEFAULT);
+    const htri_t object = link > 0 ? H5Oexists_by_name(file, d.path, H5P_DEFAULT) : 0;
+    h5::check(link < 0 || object < 0 ? -1 : 0, std::string("look up dataset ") + d.path);  // damaged metadata
+    const bool missing = link == 0 || object == 0;
     if (missing && addedLater(d.path)) continue;
+    if (missing && d.dim == Dim::TD && !info.checksummed()) continue;
     if (missing) badInput(path + ": not a complete sgf-mc store (no dataset " + d.path + ")");
     h5::Id ds = h5::dataset(h5::check(H5Dopen2(file, d.path, H5P_DEFAULT), std::string("open ") + d.path));
     if (h5::extent(ds.get()) != dims(d.dim, info.layout))
@@ -344,7 +416,152 @@ std::map<std::string, h5::Id> openDatasets(hid_t file, const StoreInfo& info, co
   return out;
 }
 
+// Finds the damaged rows of a store: the checksums of every done or failed task's rows (a pending task's
+// rows are rewritten by its run) and of the plan, and values no task can produce. The status is read
+// first: a task is marked done only after all its rows and checksums are written, so a run writing
+// the store at the same time cannot make an intact task look damaged. `status` gets that snapshot.
+std::vector<StoreDamage> findDamage(const std::map<std::string, h5::Id>& ds, const StoreInfo& info, hid_t dxpl,
+                                    std::vector<std::int8_t>& status) {
+  const StoreLayout& L = info.layout;
+  const std::size_t T = L.tasks, C = L.csaCount, K = L.cycleCap;
+  std::vector<StoreDamage> out;
+  std::set<std::pair<std::size_t, std::string>> seen;
+  const auto damaged = [&](std::size_t task, const std::string& dataset, const std::string& what) {
+    if (seen.emplace(task, dataset).second) out.push_back({task, dataset, what});
+  };
+  const auto id = [&](const std::string& name) { return ds.at(name).get(); };
+  const auto number = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+
+  status.assign(T, 0);
+  if (T) h5::checkStatus(H5Dread(id("/tasks/status"), H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, dxpl, status.data()),
+                         "read /tasks/status");
+  std::vector<bool> written(T, false);
+  for (std::size_t t = 0; t < T; ++t) {
+    written[t] = status[t] != 0;
+    if (status[t] < 0 || status[t] > 2)
+      damaged(t, "/tasks/status", "status code " + std::to_string(status[t]) + "; accepted: 0 pending, 1 done, 2 failed");
+  }
+
+  if (info.checksummed()) {
+    const hid_t table = id("/tasks/checksum");
+    std::string list;
+    std::vector<std::string> columns;
+    if (h5::readStringAttribute(table, "datasets", list))
+      for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        columns.push_back(list.substr(start, comma - start));
+        start = comma + 1;
+      }
+    const std::vector<hsize_t> shape = h5::extent(table);
+    if (shape.size() != 2 || columns.size() != shape[1]) {
+      damaged(StoreDamage::kNoTask, "/tasks/checksum", "its attribute 'datasets' does not name its columns");
+    } else {
+      std::vector<std::uint32_t> sums(T * columns.size());
+      if (!sums.empty())
+        h5::checkStatus(H5Dread(table, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, dxpl, sums.data()), "read /tasks/checksum");
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        if (!ds.count(columns[c])) {
+          damaged(StoreDamage::kNoTask, "/tasks/checksum", "it names " + columns[c] + ", which the store lacks");
+          continue;
+        }
+        const std::vector<unsigned char> bytes = readBytes(id(columns[c]), columns[c], dxpl);
+        const std::size_t row = T ? bytes.size() / T : 0;
+        for (std::size_t t = 0; t < T; ++t)
+          if (written[t] && crc32Of(bytes.data() + t * row, row) != sums[t * columns.size() + c])
+            damaged(t, columns[c], "checksum mismatch");
+      }
+    }
+    for (const Def& d : schema()) {
+      if (!planDataset(d)) continue;
+      std::int64_t expected = 0;
+      if (!h5::readIntAttribute(id(d.path), "crc32", expected)) {
+        damaged(StoreDamage::kNoTask, d.path, "no crc32 attribute");
+        continue;
+      }
+      const std::vector<unsigned char> bytes = readBytes(id(d.path), d.path, dxpl);
+      if (crc32Of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(expected))
+        damaged(StoreDamage::kNoTask, d.path, "checksum mismatch");
+    }
+  }
+
+  // Plausibility, also for stores written before the checksums: values outside what a task writes.
+  const auto read = [&](const char* name) { return readDoubles(id(name), name, dxpl); };
+  const std::vector<double> testsRun = read("/tasks/tests_run"), outcome = read("/tests/outcome"),
+                            control = read("/tests/control"), stop = read("/tests/stop_reason"),
+                            cyclesRun = read("/tests/cycles_run"), csr = read("/tests/csr");
+  const auto within = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
+  const auto code = [&](std::size_t t, const char* name, double v, int hi, const char* accepted) {
+    if (!(within(v, 0, hi) && v == std::floor(v)))
+      damaged(t, name, "code " + number(v) + "; accepted: " + accepted);
+  };
+  const char* nuNames[] = {"/tests/nu", "/tests/nu_p", "/tests/nu_strain"};
+  const char* metNames[] = {"/tests/nu_met", "/tests/nu_p_met", "/tests/nu_strain_met"};
+  std::vector<double> nu[3], met[3];
+  for (int i = 0; i < 3; ++i) nu[i] = read(nuNames[i]), met[i] = read(metNames[i]);
+  const double nuMax = static_cast<double>(K) + 1;
+  for (std::size_t t = 0; t < T; ++t) {
+    if (!written[t]) continue;
+    if (!within(testsRun[t], 0, static_cast<double>(C)))
+      damaged(t, "/tasks/tests_run", number(testsRun[t]) + " tests; accepted: 0 to " + std::to_string(C));
+    for (std::size_t j = 0; j < C; ++j) {
+      const std::size_t i = t * C + j;
+      code(t, "/tests/outcome", outcome[i], 3, "0 pending, 1 liquefied, 2 censored, 3 failed");
+      code(t, "/tests/control", control[i], 1, "0 strain, 1 stress");
+      code(t, "/tests/stop_reason", stop[i], 4, "0 to 4");
+      if (!within(cyclesRun[i], 0, static_cast<double>(K)))
+        damaged(t, "/tests/cycles_run", number(cyclesRun[i]) + " cycles; accepted: 0 to the cycle cap " + std::to_string(K));
+      for (int c = 0; c < 3; ++c) {
+        code(t, metNames[c], met[c][i], 1, "0 or 1");
+        if (!std::isnan(nu[c][i]) && !within(nu[c][i], 0, nuMax))
+          damaged(t, nuNames[c], "N_U = " + number(nu[c][i]) + " cycles; accepted: 0 to " + number(nuMax) + ", or NaN");
+      }
+      const bool tested = (outcome[i] == 1 || outcome[i] == 2) && cyclesRun[i] >= 1;
+      if (std::isinf(csr[i]) || (tested && !std::isfinite(csr[i])))
+        damaged(t, "/tests/csr", "CSR = " + number(csr[i]) + "; accepted: a finite number");
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const StoreDamage& a, const StoreDamage& b) { return a.task < b.task; });
+  return out;
+}
+
+std::vector<TaskStatus> statusesOf(const std::vector<std::int8_t>& raw, const std::vector<StoreDamage>& damage) {
+  std::vector<TaskStatus> out;
+  for (std::int8_t v : raw) out.push_back(v == 1 ? TaskStatus::Done : v == 2 ? TaskStatus::Failed : TaskStatus::Pending);
+  for (const StoreDamage& d : damage)
+    if (d.task < out.size()) out[d.task] = TaskStatus::Pending;
+  return out;
+}
+
 }  // namespace
+
+std::string describe(const StoreDamage& d) {
+  return "dataset " + d.dataset + (d.task == StoreDamage::kNoTask ? " of the plan" : " of task " + std::to_string(d.task)) +
+         " (" + d.what + ")";
+}
+
+std::string damageLine(const std::string& storePath, const std::vector<StoreDamage>& damage) {
+  if (damage.empty()) return storePath + ": intact";
+  std::set<std::size_t> tasks;
+  bool plan = false;
+  for (const StoreDamage& d : damage) {
+    if (d.task == StoreDamage::kNoTask) plan = true;
+    else tasks.insert(d.task);
+  }
+  const std::size_t more = damage.size() - 1;
+  std::string line = storePath + ": damaged: " + describe(damage.front());
+  if (more) {
+    line += ", and " + std::to_string(more) + " more (" + std::to_string(tasks.size()) +
+            (tasks.size() == 1 ? " task" : " tasks") + (plan ? " and the plan)" : ")");
+  }
+  line += "; accepted: an intact store (`sgf-mc status --verify " + storePath + "` lists the damage; ";
+  line += plan ? "a damaged plan cannot be recomputed: run the campaign into a new store)"
+               : "rerunning the campaign recomputes the damaged tasks)";
+  return line;
+}
 
 const char* toString(TaskStatus s) {
   switch (s) {
@@ -525,6 +742,20 @@ void createStore(const std::string& path, const StoreCreateInfo& info) {
         writeWhole(f, "/tasks/parameters", points.data());
       }
     }
+    // The checksums: the plan's now, whole (creation is serial, so attributes may still be written);
+    // the tasks' by the tasks, under the column list named here.
+    for (const Def& d : schema()) {
+      if (!planDataset(d)) continue;
+      const h5::Id ds = h5::dataset(h5::check(H5Dopen2(f, d.path, H5P_DEFAULT), std::string("open ") + d.path));
+      const std::vector<unsigned char> bytes = readBytes(ds.get(), d.path, H5P_DEFAULT);
+      h5::writeScalarAttribute(ds.get(), "crc32", H5T_STD_U32LE, H5T_NATIVE_UINT32, crc32Of(bytes.data(), bytes.size()));
+    }
+    {
+      std::string columns;
+      for (const std::string& c : taskColumns()) columns += (columns.empty() ? "" : ",") + c;
+      const h5::Id ds = h5::dataset(h5::check(H5Dopen2(f, "/tasks/checksum", H5P_DEFAULT), "open /tasks/checksum"));
+      h5::writeStringAttribute(ds.get(), "datasets", columns);
+    }
     h5::checkStatus(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush the new store");
     if (!file.reset()) throw Error(ErrorKind::Runtime, "HDF5: close the new store");
     // Make the bytes durable before the name appears.
@@ -550,11 +781,28 @@ struct StoreWriter::Impl {
   h5::Id file, dxpl;
   StoreInfo info;
   std::map<std::string, h5::Id> datasets;
+  // The running task's row of /tasks/checksum: one CRC per column, set as its row is written.
+  std::map<std::string, std::size_t> column;
+  std::vector<std::uint32_t> sums;
+  std::vector<bool> summed;
 
   hid_t ds(const std::string& name) const {
     const auto it = datasets.find(name);
     if (it == datasets.end()) throw Error(ErrorKind::Runtime, "store: no dataset " + name);
     return it->second.get();
+  }
+
+  void sum(const std::string& name, const void* data, std::size_t bytes) {
+    const auto it = column.find(name);
+    if (it == column.end()) return;
+    sums[it->second] = crc32Of(static_cast<const unsigned char*>(data), bytes);
+    summed[it->second] = true;
+  }
+  // A column the task did not write keeps what the file holds (a Morris point's parameters).
+  void sumFromFile(const std::string& name, std::size_t row) {
+    const std::vector<unsigned char> bytes = readBytes(ds(name), name, dxpl.get());
+    const std::size_t n = info.layout.tasks ? bytes.size() / info.layout.tasks : 0;
+    sum(name, bytes.data() + row * n, n);
   }
 
   // Writes `count` consecutive elements of the dataset starting at the row `row` of its first dimension.
@@ -581,6 +829,7 @@ struct StoreWriter::Impl {
     }
     h5::checkStatus(H5Dwrite(id, mtype, mspace.get(), fspace.get(), dxpl.get(), data),
                     "write row " + std::to_string(row) + " of " + name + " in " + path);
+    sum(name, data, n * elementSize(d.kind));
   }
   template <class T>
   void put(const std::string& name, std::size_t row, const std::vector<T>& v) {
@@ -612,6 +861,12 @@ StoreWriter::StoreWriter(const std::string& path, StoreAccess access) : impl_(st
   if (!m.file.ok()) throw Error(ErrorKind::Runtime, "cannot open the store " + path + " for writing");
   m.info = readInfo(m.file.get(), path);
   m.datasets = openDatasets(m.file.get(), m.info, path);
+  if (m.info.checksummed()) {
+    // This binary's own column order: a store it can open (same schema) was made with it.
+    for (const std::string& c : taskColumns()) m.column.emplace(c, m.column.size());
+    m.sums.assign(m.column.size(), 0);
+    m.summed.assign(m.column.size(), false);
+  }
 }
 
 StoreWriter::~StoreWriter() {
@@ -625,15 +880,13 @@ StoreWriter::~StoreWriter() {
 
 const StoreInfo& StoreWriter::info() const { return impl_->info; }
 
-std::vector<TaskStatus> StoreWriter::statuses() const {
+std::vector<TaskStatus> StoreWriter::statuses(std::vector<StoreDamage>* damage) const {
   const Impl& m = *impl_;
-  std::vector<std::int8_t> raw(m.info.layout.tasks);
-  if (!raw.empty())
-    h5::checkStatus(H5Dread(m.ds("/tasks/status"), H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, m.dxpl.get(), raw.data()),
-                    "read /tasks/status of " + m.path);
-  std::vector<TaskStatus> out;
-  for (std::int8_t v : raw) out.push_back(v == 1 ? TaskStatus::Done : v == 2 ? TaskStatus::Failed : TaskStatus::Pending);
-  return out;
+  const h5::Quiet quiet;
+  std::vector<std::int8_t> raw;
+  const std::vector<StoreDamage> found = findDamage(m.datasets, m.info, m.dxpl.get(), raw);
+  if (damage) *damage = found;
+  return statusesOf(raw, found);
 }
 
 void StoreWriter::writeRanks(int ranks) {
@@ -648,6 +901,9 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
   if (t >= L.tasks) throw Error(ErrorKind::Runtime, "store: task " + std::to_string(t) + " out of range");
   const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
   const h5::Quiet quiet;
+  // Pending while its rows change: a crash or a reader in between never sees old checksums over new rows.
+  m.put1("/tasks/status", t, static_cast<std::int8_t>(TaskStatus::Pending));
+  std::fill(m.summed.begin(), m.summed.end(), false);
 
   // The task's own rows.
   m.put1("/tasks/wall_seconds", t, r.wallSeconds);
@@ -795,6 +1051,13 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
   // Last: the outcomes, the reason, the status.
   m.put("/tests/outcome", t, outcome);
   m.put("/tasks/reason", t, packStrings({status == TaskStatus::Failed ? reason : std::string()}));
+  if (!m.column.empty()) {
+    const auto code = static_cast<std::int8_t>(status);
+    m.sum("/tasks/status", &code, 1);
+    for (const auto& [name, c] : m.column)
+      if (!m.summed[c]) m.sumFromFile(name, t);
+    m.put("/tasks/checksum", t, m.sums);
+  }
   m.put1("/tasks/status", t, static_cast<std::int8_t>(status));
 }
 
@@ -813,11 +1076,45 @@ void StoreWriter::close() {
 
 struct StoreReader::Impl {
   std::string path;
+  StoreDamagePolicy policy = StoreDamagePolicy::Refuse;
   h5::Id file;
   StoreInfo info;
   std::map<std::string, h5::Id> datasets;
   mutable std::map<std::string, std::vector<double>> numbers;
   mutable std::map<std::string, std::vector<std::string>> texts;
+  mutable std::optional<std::vector<StoreDamage>> damage;
+  mutable std::vector<std::int8_t> status;  // the snapshot the damage was found with
+
+  // An HDF5 failure while reading is a damaged file (or not a store): bad input, in one line.
+  template <class F>
+  auto guarded(F f) const {
+    try {
+      return f();
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::Runtime) throw;
+      badInput(path + ": a damaged store (" + e.what() + "); accepted: an intact sgf-mc store");
+    }
+  }
+  const std::vector<StoreDamage>& found() const {
+    if (damage) return *damage;
+    guarded([&] {
+      const h5::Quiet quiet;
+      damage = findDamage(datasets, info, H5P_DEFAULT, status);
+      // A task rewritten by a run right now (a retry, a recompute) can look damaged for a moment.
+      for (int retry = 0; retry < 3 && !damage->empty() && storeHeldByRun(path); ++retry) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        damage = findDamage(datasets, info, H5P_DEFAULT, status);
+      }
+      return 0;
+    });
+    return *damage;
+  }
+  // Every read of data passes here first.
+  void verified() const {
+    const std::vector<StoreDamage>& d = found();
+    if (d.empty() || policy == StoreDamagePolicy::Report) return;
+    badInput(damageLine(path, d));
+  }
 
   hid_t ds(const std::string& name) const {
     const auto it = datasets.find(name);
@@ -825,56 +1122,62 @@ struct StoreReader::Impl {
     return it->second.get();
   }
   const std::vector<double>& num(const std::string& name) const {
+    verified();
     auto it = numbers.find(name);
     if (it != numbers.end()) return it->second;
-    const hid_t id = ds(name);
-    hsize_t n = 1;
-    for (hsize_t d : h5::extent(id)) n *= d;
-    std::vector<double> v(n);
-    if (n) h5::checkStatus(H5Dread(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + name);
+    const h5::Quiet quiet;
+    std::vector<double> v = guarded([&] { return readDoubles(ds(name), name, H5P_DEFAULT); });
     return numbers.emplace(name, std::move(v)).first->second;
   }
   const std::vector<std::string>& str(const std::string& name) const {
+    verified();
     auto it = texts.find(name);
     if (it != texts.end()) return it->second;
-    const hid_t id = ds(name);
-    hsize_t n = 1;
-    for (hsize_t d : h5::extent(id)) n *= d;
-    std::vector<char> buf(n * kStoreReasonLength);
-    const h5::Id t = h5::fixedString(kStoreReasonLength);
-    if (n) h5::checkStatus(H5Dread(id, t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "read " + name);
+    const h5::Quiet quiet;
+    const std::vector<unsigned char> buf = guarded([&] { return readBytes(ds(name), name, H5P_DEFAULT); });
+    const std::size_t n = buf.size() / kStoreReasonLength;
     std::vector<std::string> v(n);
-    for (hsize_t i = 0; i < n; ++i) {
-      const char* p = buf.data() + i * kStoreReasonLength;
+    for (std::size_t i = 0; i < n; ++i) {
+      const char* p = reinterpret_cast<const char*>(buf.data()) + i * kStoreReasonLength;
       v[i].assign(p, ::strnlen(p, kStoreReasonLength));
     }
     return texts.emplace(name, std::move(v)).first->second;
   }
 };
 
-StoreReader::StoreReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+StoreReader::StoreReader(const std::string& path, StoreDamagePolicy policy) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = path;
+  m.policy = policy;
   const h5::Quiet quiet;
   if (::access(path.c_str(), R_OK) != 0) badInput(path + ": cannot read the store: " + std::strerror(errno));
   if (H5Fis_hdf5(path.c_str()) <= 0) badInput(path + ": not an HDF5 file, so no sgf-mc store");
-  const h5::Id fapl = h5::plist(h5::check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"));
-  setFormatBounds(fapl.get());
-  m.file = h5::file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()));
-  if (!m.file.ok()) badInput(path + ": an HDF5 file that cannot be opened for reading");
-  m.info = readInfo(m.file.get(), path);
-  m.datasets = openDatasets(m.file.get(), m.info, path);
+  m.guarded([&] {
+    const h5::Id fapl = h5::plist(h5::check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"));
+    setFormatBounds(fapl.get());
+    // No sieve buffer: a second look at a store a run writes (found()'s retry) reads the file again.
+    h5::checkStatus(H5Pset_sieve_buf_size(fapl.get(), 0), "turn off the sieve buffer");
+    m.file = h5::file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()));
+    if (!m.file.ok()) {
+      const std::string cause = h5::errorCause();
+      badInput(path + ": an HDF5 file that cannot be opened for reading" + (cause.empty() ? "" : " (" + cause + ")") +
+               "; accepted: an intact sgf-mc store");
+    }
+    m.info = readInfo(m.file.get(), path);
+    m.datasets = openDatasets(m.file.get(), m.info, path);
+    return 0;
+  });
 }
 
 StoreReader::~StoreReader() = default;
 
 const StoreInfo& StoreReader::info() const { return impl_->info; }
 
+const std::vector<StoreDamage>& StoreReader::damage() const { return impl_->found(); }
+
 std::vector<TaskStatus> StoreReader::statuses() const {
-  std::vector<TaskStatus> out;
-  for (double v : impl_->num("/tasks/status"))
-    out.push_back(v == 1 ? TaskStatus::Done : v == 2 ? TaskStatus::Failed : TaskStatus::Pending);
-  return out;
+  impl_->verified();
+  return statusesOf(impl_->status, impl_->found());
 }
 
 std::vector<std::string> StoreReader::reasons() const { return impl_->str("/tasks/reason"); }
@@ -885,6 +1188,9 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   const Impl& m = *impl_;
   const StoreLayout& L = m.info.layout;
   if (t >= L.tasks) throw Error(ErrorKind::Runtime, m.path + ": task " + std::to_string(t) + " out of range");
+  m.verified();
+  for (const StoreDamage& d : m.found())
+    if (d.task == t) badInput(m.path + ": damaged: " + describe(d) + "; accepted: an intact task (a resume recomputes it)");
   const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
   const auto at = [&](const char* name, std::size_t i = 0) {
     return addedLater(name) && !m.datasets.count(name) ? std::nan("") : m.num(name).at(i);
@@ -1016,13 +1322,9 @@ std::vector<double> StoreReader::numeric(const std::string& dataset, std::vector
 std::vector<std::string> StoreReader::strings(const std::string& dataset) const { return impl_->str(dataset); }
 
 std::vector<unsigned char> StoreReader::raw(const std::string& dataset) const {
-  const hid_t id = impl_->ds(dataset);
-  const h5::Id t = h5::type(h5::check(H5Dget_type(id), "get the type of " + dataset));
-  hsize_t n = 1;
-  for (hsize_t d : h5::extent(id)) n *= d;
-  std::vector<unsigned char> v(n * H5Tget_size(t.get()));
-  if (n) h5::checkStatus(H5Dread(id, t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + dataset);
-  return v;
+  impl_->verified();
+  const h5::Quiet quiet;
+  return impl_->guarded([&] { return readBytes(impl_->ds(dataset), dataset, H5P_DEFAULT); });
 }
 
 }  // namespace sgf

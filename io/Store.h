@@ -28,7 +28,11 @@
 //   /cycles/ (all [T,C,K], NaN past cycles_run) q_max, q_min, p_at_qmax, p_at_qmin, p_end,
 //          strain_max, strain_min, delta
 //   /run/ranks [1] int32: ranks of the latest run (for status' ETA)
-// Every dataset has the attributes `units` and `description`.
+//   /tasks/checksum [T,D] uint32: CRC-32 (zlib's) of the task's row of each of the D datasets a task
+//          writes (attribute `datasets`: their paths, in column order), written with the status, just
+//          before it; the plan's datasets, written at creation, carry their whole CRC-32 as attribute `crc32`
+// Every dataset has the attributes `units` and `description`. HDF5 checksums the metadata itself
+// (superblock, object headers, attributes: the 1.8 format bounds); the CRCs cover the raw data.
 //
 // Writing (StoreWriter): each rank writes only its own tasks' rows, independently; a task's rows are
 // at a fixed slot, so writes are idempotent and a resume never duplicates a row. Each test's outcome
@@ -45,7 +49,10 @@
 
 namespace sgf {
 
-inline constexpr int kStoreSchemaVersion = 2;  // 2: /tasks/parameters (Morris and calibrate points)
+// 2: /tasks/parameters (Morris and calibrate points); 3: /tasks/checksum and the plan's crc32. A store of
+// version 2 still reads, unverified (plausibility checks only), and resumes as version 2.
+inline constexpr int kStoreSchemaVersion = 3;
+inline constexpr int kStoreOldestSchemaVersion = 2;
 inline constexpr std::size_t kStoreReasonLength = 256;  // bytes of every fixed-length string cell
 
 enum class TaskStatus : std::int8_t { Pending = 0, Done = 1, Failed = 2 };
@@ -106,7 +113,27 @@ struct StoreInfo {
   std::vector<std::string> parameterNames;       // [P]
   std::int64_t schemaVersion = 0;
   StoreLayout layout;
+  bool checksummed() const { return schemaVersion >= 3; }
 };
+
+/// One damaged row: a task's row of a dataset whose bytes do not match their checksum or whose value
+/// is implausible, or (task == kNoTask) a plan dataset written at creation.
+struct StoreDamage {
+  static constexpr std::size_t kNoTask = static_cast<std::size_t>(-1);
+  std::size_t task = kNoTask;
+  std::string dataset, what;
+};
+
+/// "dataset /tests/nu of task 3 (checksum mismatch)" and "dataset /plan/csa of the plan (...)".
+std::string describe(const StoreDamage& d);
+/// The one line that refuses a damaged store: its path, the first damaged dataset and task, how many
+/// more, and what to do.
+std::string damageLine(const std::string& storePath, const std::vector<StoreDamage>& damage);
+
+/// What a reader does with a damaged store: refuse every read (Error(BadInput) naming the first damaged
+/// dataset and task), or report it (damage()) and read damaged tasks as pending, so that a resume
+/// recomputes them and `status` lists them.
+enum class StoreDamagePolicy { Refuse, Report };
 
 enum class StoreAccess { Serial, MpiWorld };
 
@@ -120,10 +147,11 @@ class StoreWriter {
   StoreWriter& operator=(const StoreWriter&) = delete;
 
   const StoreInfo& info() const;
-  std::vector<TaskStatus> statuses() const;
+  /// Damaged tasks read as pending (a resume recomputes them); `damage` receives what was found.
+  std::vector<TaskStatus> statuses(std::vector<StoreDamage>* damage = nullptr) const;
 
-  /// Writes every result row of `task`, calls `afterResults` (a test hook), then the outcomes, the
-  /// reason and last the status. Throws Error(Runtime) on an I/O failure.
+  /// Marks `task` pending, writes every result row of it, calls `afterResults` (a test hook), then the
+  /// outcomes, the reason, the checksums and last the status. Throws Error(Runtime) on an I/O failure.
   void writeTask(std::size_t task, const RealizationResult& result, TaskStatus status, const std::string& reason,
                  NuCriterion criterion, const std::function<void()>& afterResults = {});
   void writeRanks(int ranks);
@@ -156,14 +184,18 @@ bool storeHeldByRun(const std::string& storePath);
 /// Reads a store serially (default driver; works with or without MPI, also while a run writes it).
 class StoreReader {
  public:
-  /// Throws Error(BadInput) naming the path when it is not a readable sgf-mc store.
-  explicit StoreReader(const std::string& path);
+  /// Throws Error(BadInput) naming the path when it is not a readable sgf-mc store. Every read checks
+  /// the checksums and the plausibility of the rows it returns (see StoreDamagePolicy).
+  explicit StoreReader(const std::string& path, StoreDamagePolicy policy = StoreDamagePolicy::Refuse);
   ~StoreReader();
   StoreReader(const StoreReader&) = delete;
   StoreReader& operator=(const StoreReader&) = delete;
 
   const StoreInfo& info() const;
   const StoreLayout& layout() const { return info().layout; }
+
+  /// Every damaged row found (checksums of done and failed tasks, the plan's, plausibility), by task.
+  const std::vector<StoreDamage>& damage() const;
 
   std::vector<TaskStatus> statuses() const;
   std::vector<std::string> reasons() const;

@@ -23,6 +23,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -582,7 +583,10 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
                                             " is not writable: " + std::strerror(errno));
       createStore(path, storeCreateInfo(spec, plan));
     } else {
-      const StoreReader reader(path);
+      const StoreReader reader(path, StoreDamagePolicy::Report);
+      // A task's rows are recomputed by its rerun; the plan's only by a new store.
+      for (const StoreDamage& d : reader.damage())
+        if (d.task == StoreDamage::kNoTask) badInput(damageLine(path, reader.damage()));
       if (!(reader.layout() == storeLayout(spec)))
         badInput(path + ": the store's layout (tasks, CSAs, cycle cap, sieves) does not fit campaign " +
                  spec.sourcePath + "; accepted: the store this campaign created");
@@ -594,7 +598,7 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
     ensureDirectory(ckDir);
     if (stopping.active()) {
       // What earlier runs finished decides which levels have stopped already.
-      const StoreReader reader(path);
+      const StoreReader reader(path, StoreDamagePolicy::Report);
       const std::vector<TaskStatus> status = reader.statuses();
       for (std::size_t t = 0; t < status.size(); ++t)
         if (status[t] != TaskStatus::Pending)
@@ -614,7 +618,14 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
   std::size_t doneBefore = 0, failedBefore = 0;
   collectively([&] {
     if (rank != 0) return;
-    const std::vector<TaskStatus> status = store->statuses();
+    std::vector<StoreDamage> damage;
+    const std::vector<TaskStatus> status = store->statuses(&damage);
+    if (!damage.empty() && options.progress) {
+      std::set<std::size_t> tasks;
+      for (const StoreDamage& d : damage) tasks.insert(d.task);
+      std::cerr << "sgf-mc: " << path << ": " << tasks.size() << (tasks.size() == 1 ? " damaged task" : " damaged tasks")
+                << " to recompute, the first: " << describe(damage.front()) << std::endl;
+    }
     std::vector<bool> toRun(status.size(), false);
     for (std::size_t i = 0; i < status.size(); ++i) {
       toRun[i] = status[i] == TaskStatus::Pending || (status[i] == TaskStatus::Failed && options.retryFailed);

@@ -39,6 +39,12 @@ int analyze(const Options& o) {
   const std::string dir = o.out.empty() ? defaultOutput(o.store) : o.out;
   {
     const StoreReader reader(o.store);
+    // Refused before anything is written: a damaged store gives no table at all (a table without its
+    // damaged tasks would look complete).
+    if (!reader.damage().empty()) badInput(damageLine(o.store, reader.damage()));
+    if (!reader.info().checksummed())
+      std::cerr << "sgf-mc analyze: " << o.store << ": unverified: schema " << reader.info().schemaVersion
+                << " was written before checksums; only the plausibility of its values is checked\n";
     const std::string type = reader.info().campaignType;
     // A design is the campaign's: rebuilt from its stored text (relative paths beside the store).
     const auto storedSpec = [&] {

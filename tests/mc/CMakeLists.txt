@@ -23,6 +23,12 @@ add_dependencies(test_mc_farm sgf-mc sgf-mc-fake)
 gtest_discover_tests(test_mc_farm PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
                      DISCOVERY_TIMEOUT 30)
 
+# Damaged stores: checksums and plausibility through status --verify, analyze and a resume (sgf-mc-fake, sgf-mc).
+add_executable(test_mc_store_damage test_store_damage.cc)
+target_link_libraries(test_mc_store_damage PRIVATE sgf_mc_fake sgf_hdf5 GTest::gtest GTest::gtest_main)
+add_dependencies(test_mc_store_damage sgf-mc sgf-mc-fake)
+gtest_discover_tests(test_mc_store_damage PROPERTIES LABELS mpi ENVIRONMENT "${SGF_MC_ROOT_ENV}" DISCOVERY_TIMEOUT 30)
+
 # In-process farm under mpiexec at fixed rank counts.
 add_executable(test_mc_farm_mpi test_farm_mpi.cc)
 target_link_libraries(test_mc_farm_mpi PRIVATE sgf_mc_fake GTest::gtest)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -37,9 +38,26 @@ inline RunResult runFake(const fs::path& cwd, int ranks, const std::string& args
                               launcher + " " + quote(binary) + " " + args);
 }
 
-/// Datasets that hold wall-clock times or the rank count: they may differ between equal runs.
+/// The store of `sgf-mc-fake ARGS` on the fake campaign, run once per test program on 1 rank in a
+/// folder that lives as long as the program: the uninterrupted reference of kill, resume and damage tests.
+inline const std::string& referenceStore(const std::string& args) {
+  static std::map<std::string, std::pair<std::unique_ptr<TempDir>, std::string>> made;
+  auto& [dir, path] = made[args];
+  if (!dir) {
+    dir = std::make_unique<TempDir>();
+    dir->write("fake.yaml", fakeCampaign());
+    const RunResult r = runFake(dir->path(), 0, args);
+    if (r.code != 0) throw std::runtime_error("reference run failed: " + r.err);
+    path = dir->file("fake.h5");
+  }
+  return path;
+}
+
+/// Datasets that hold wall-clock times or the rank count, or checksums over wall times: they may
+/// differ between equal runs.
 inline bool timingDataset(const std::string& name) {
-  return name == "/tasks/wall_seconds" || name == "/tests/wall_seconds" || name == "/run/ranks";
+  return name == "/tasks/wall_seconds" || name == "/tests/wall_seconds" || name == "/run/ranks" ||
+         name == "/tasks/checksum";
 }
 
 /// The names of the result datasets whose bytes differ between two stores ("" when equal).

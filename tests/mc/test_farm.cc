@@ -19,16 +19,7 @@ using test::fs::exists;
 const std::string kArgs = "fake.yaml --output fake.h5 --fake-steps 1000 --slice-steps 100 --fake-step-us 20 --cost-spread";
 
 // The uninterrupted reference store, made once on 1 rank.
-const std::string& reference() {
-  static test::TempDir dir;
-  static const std::string path = [] {
-    dir.write("fake.yaml", test::fakeCampaign());
-    const test::RunResult r = test::runFake(dir.path(), 0, kArgs);
-    if (r.code != 0) throw std::runtime_error("reference run failed: " + r.err);
-    return dir.file("fake.h5");
-  }();
-  return path;
-}
+const std::string& reference() { return test::referenceStore(kArgs); }
 
 struct FakeRun {
   test::TempDir dir;

@@ -42,7 +42,7 @@ def datasets(path):
     return out
 a, b = datasets(sys.argv[1]), datasets(sys.argv[2])
 assert a.keys() == b.keys(), (sorted(a.keys() ^ b.keys()))
-skip = {"run/ranks", "tasks/wall_seconds", "tests/wall_seconds"}
+skip = {"run/ranks", "tasks/wall_seconds", "tests/wall_seconds", "tasks/checksum"}  # the checksums cover the wall times
 differ = [k for k in a if k not in skip and not np.array_equal(a[k], b[k])]
 assert not differ, f"datasets differ between 1 rank x 2 threads and 2 ranks x 1 thread: {differ}"
 assert "tests/nu" in a or any(k.startswith("tests/") for k in a), sorted(a)
