@@ -10,12 +10,12 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <limits>
-#include <chrono>
 #include <map>
 #include <optional>
 #include <set>
@@ -416,6 +416,19 @@ std::map<std::string, h5::Id> openDatasets(hid_t file, const StoreInfo& info, co
   return out;
 }
 
+// The columns of /tasks/checksum, as the store names them.
+std::vector<std::string> checksumColumns(hid_t table) {
+  std::string list;
+  std::vector<std::string> columns;
+  if (h5::readStringAttribute(table, "datasets", list))
+    for (std::size_t start = 0; start <= list.size();) {
+      const std::size_t comma = std::min(list.find(',', start), list.size());
+      columns.push_back(list.substr(start, comma - start));
+      start = comma + 1;
+    }
+  return columns;
+}
+
 // Finds the damaged rows of a store: the checksums of every done or failed task's rows (a pending task's
 // rows are rewritten by its run) and of the plan, and values no task can produce. The status is read
 // first: a task is marked done only after all its rows and checksums are written, so a run writing
@@ -448,14 +461,7 @@ std::vector<StoreDamage> findDamage(const std::map<std::string, h5::Id>& ds, con
 
   if (info.checksummed()) {
     const hid_t table = id("/tasks/checksum");
-    std::string list;
-    std::vector<std::string> columns;
-    if (h5::readStringAttribute(table, "datasets", list))
-      for (std::size_t start = 0; start <= list.size();) {
-        const std::size_t comma = std::min(list.find(',', start), list.size());
-        columns.push_back(list.substr(start, comma - start));
-        start = comma + 1;
-      }
+    const std::vector<std::string> columns = checksumColumns(table);
     const std::vector<hsize_t> shape = h5::extent(table);
     if (shape.size() != 2 || columns.size() != shape[1]) {
       damaged(StoreDamage::kNoTask, "/tasks/checksum", "its attribute 'datasets' does not name its columns");
@@ -465,7 +471,8 @@ std::vector<StoreDamage> findDamage(const std::map<std::string, h5::Id>& ds, con
         h5::checkStatus(H5Dread(table, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, dxpl, sums.data()), "read /tasks/checksum");
       for (std::size_t c = 0; c < columns.size(); ++c) {
         if (!ds.count(columns[c])) {
-          damaged(StoreDamage::kNoTask, "/tasks/checksum", "it names " + columns[c] + ", which the store lacks");
+          if (!addedLater(columns[c]))
+            damaged(StoreDamage::kNoTask, "/tasks/checksum", "it names " + columns[c] + ", which the store lacks");
           continue;
         }
         const std::vector<unsigned char> bytes = readBytes(id(columns[c]), columns[c], dxpl);
@@ -862,10 +869,14 @@ StoreWriter::StoreWriter(const std::string& path, StoreAccess access) : impl_(st
   m.info = readInfo(m.file.get(), path);
   m.datasets = openDatasets(m.file.get(), m.info, path);
   if (m.info.checksummed()) {
-    // This binary's own column order: a store it can open (same schema) was made with it.
-    for (const std::string& c : taskColumns()) m.column.emplace(c, m.column.size());
-    m.sums.assign(m.column.size(), 0);
-    m.summed.assign(m.column.size(), false);
+    const std::vector<std::string> columns = checksumColumns(m.ds("/tasks/checksum"));
+    if (columns.size() != h5::extent(m.ds("/tasks/checksum")).at(1))
+      badInput(path + ": damaged: /tasks/checksum does not name its columns; accepted: an intact store");
+    // A column of a dataset the store lacks (added to its schema later) keeps 0 and is never checked.
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      if (m.datasets.count(columns[c])) m.column.emplace(columns[c], c);
+    m.sums.assign(columns.size(), 0);
+    m.summed.assign(columns.size(), false);
   }
 }
 
@@ -1189,9 +1200,16 @@ RealizationResult StoreReader::realization(std::size_t t) const {
   const StoreLayout& L = m.info.layout;
   if (t >= L.tasks) throw Error(ErrorKind::Runtime, m.path + ": task " + std::to_string(t) + " out of range");
   m.verified();
-  for (const StoreDamage& d : m.found())
-    if (d.task == t) badInput(m.path + ": damaged: " + describe(d) + "; accepted: an intact task (a resume recomputes it)");
   const std::size_t C = L.csaCount, K = L.cycleCap, S = L.sieveCount;
+  for (const StoreDamage& d : m.found())
+    if (d.task == t) {
+      // Read as pending (StoreDamagePolicy::Report): the plan's part only, none of its results.
+      RealizationResult pending;
+      pending.covIndex = static_cast<std::size_t>(m.num("/tasks/cov_index").at(t));
+      pending.realization = static_cast<std::int64_t>(m.num("/tasks/realization").at(t));
+      pending.cov = m.num("/tasks/cov").at(t);
+      return pending;
+    }
   const auto at = [&](const char* name, std::size_t i = 0) {
     return addedLater(name) && !m.datasets.count(name) ? std::nan("") : m.num(name).at(i);
   };

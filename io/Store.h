@@ -202,7 +202,8 @@ class StoreReader {
   std::vector<double> wallSeconds() const;
   int lastRanks() const;
   /// Every row of one task, as the task produced it (tests beyond tests_run and cycles beyond
-  /// cycles_run are left out; only the first warning of a test is kept; no history).
+  /// cycles_run are left out; only the first warning of a test is kept; no history). A damaged task
+  /// (StoreDamagePolicy::Report) reads as a pending one: its COV level and realization, no results.
   RealizationResult realization(std::size_t task) const;
   std::vector<RealizationResult> realizations() const;
 

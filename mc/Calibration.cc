@@ -253,7 +253,7 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
   std::size_t nextSlot = 0;
   try {
     if (std::filesystem::exists(spec.storePath)) {
-      const StoreReader store(spec.storePath);
+      const StoreReader store(spec.storePath, StoreDamagePolicy::Report);  // damaged evaluations: recomputed
       const std::vector<TaskStatus> status = store.statuses();
       const std::vector<RealizationResult> rows = store.realizations();
       for (std::size_t e = 0; e < slots; ++e) {

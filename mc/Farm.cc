@@ -745,7 +745,7 @@ int runCampaignCommand(const RunRequest& request, const std::function<TaskFactor
     if (spec->type == CampaignType::Calibrate) return runCalibration(*spec, factory, request.farm);
     const int code = runCampaign(*spec, factory, request.farm);
     if (code == 0 && mpi.rank() == 0 && request.summary && spec->type == CampaignType::Sweep) {
-      const StoreReader store(spec->storePath);
+      const StoreReader store(spec->storePath, StoreDamagePolicy::Report);  // an interrupted recompute: pending
       std::cout << "\nN_U per COV level and CSA (" << spec->storePath << "):\n" << campaignSummary(store) << std::flush;
     }
     return code;
