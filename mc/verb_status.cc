@@ -85,7 +85,7 @@ int status(const Options& o) {
     j["schema_version"] = info.schemaVersion;
     j["created_utc"] = info.createdUtc;
     j["tasks"] = {{"total", states.size()}, {"done", done}, {"failed", failed}, {"pending", pending},
-                  {"checkpointed", checkpointed}};
+                  {"checkpointed", checkpointed}, {"damaged", damagedTasks.size()}};
     j["tests"] = {{"total", outcome.size()}, {"liquefied", tests[1]}, {"censored", tests[2]}, {"failed", tests[3]},
                   {"pending", tests[0]}};
     j["failures"] = failures;

@@ -151,6 +151,8 @@ TEST(StoreDamage, EveryDamagedTaskIsListedAndRecomputed) {
       {2, "/tests/nu"}, {9, "/tests/nu"}, {9, "/cycles/q_max"}};
   EXPECT_EQ(found, expected) << verify.out;
   EXPECT_FALSE(j["complete"].get<bool>());
+  EXPECT_EQ(j["tasks"]["damaged"].get<std::size_t>(), 2u);
+  EXPECT_EQ(j["tasks"]["done"].get<std::size_t>(), 10u);
   const test::RunResult resumed = c.resume();
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("2 damaged tasks to recompute"), std::string::npos) << resumed.err;
