@@ -308,12 +308,16 @@ TEST(Campaign, ExamplesLoad) {
 TEST(CampaignPlan, CostMatchesMethodTable) {
   // core/README.md §2: σ0 = 100 kPa, ρ = 1e13, r_min = 0.04 mm, c = 0.5, f = 0.0083 Hz.
   TempDir dir;
-  const std::string paper = "test: {frequency_Hz: 0.0083}\n";  // the paper's own time scale
+  // The paper's own time scale, with the table's c in the test (its default is 0.7).
+  const std::string paper = "test: {frequency_Hz: 0.0083, time_step_factor: 0.5}\n";
   const CampaignSpec pressure = load(dir, "schema: 1\n" + paper);
   const CampaignPlan p = planCampaign(pressure);
   EXPECT_NEAR(p.minRadius, 0.04015e-3, 1e-9);
   EXPECT_NEAR(p.timeStep, 7.1e-3, 0.1e-3);
   EXPECT_NEAR(p.stepsPerCycle, 17000, 300);
+  const CampaignPlan byDefault = planCampaign(load(dir, "schema: 1\ntest: {frequency_Hz: 0.0083}\n"));
+  EXPECT_NEAR(byDefault.timeStep / p.timeStep, 0.7 / 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(byDefault.consolidationSteps, kConsolidationSteps);  // the consolidation keeps c = 0.5
 
   const CampaignSpec at200 = load(dir, "schema: 1\nconsolidation: {sigma0_kPa: 200}\n" + paper);
   EXPECT_NEAR(planCampaign(at200).stepsPerCycle, 24000, 400);
