@@ -20,6 +20,7 @@ CompressionOptions servo(const ConsolidationOptions& o) {
   c.unbalancedTolerance = o.unbalancedTolerance;
   c.maxStrainPerStep = o.maxStrainPerStep;
   c.maxSteps = o.maxStepsPerStage;
+  c.stopRequested = o.stopRequested;
   return c;
 }
 
@@ -43,6 +44,7 @@ CompressionOptions servo(const ConsolidationOptions& o) {
 void settle(Engine& e, const ConsolidationOptions& o) {
   e.setVelocityGradient(Mat3::Zero());
   for (std::uint64_t k = 0; k < o.maxStepsPerStage; k += 100) {
+    pollStop(o.stopRequested);
     e.run(100);
     if (e.unbalancedForceRatio() <= o.unbalancedTolerance) return;
   }
@@ -127,6 +129,7 @@ ConsolidationResult restabilise(Engine& engine, const ContactParams& law, const 
   r.settled = false;
   double p = r.pressureBefore;
   for (std::uint64_t done = 0; done < o.maxSteps;) {
+    pollStop(o.stopRequested);
     const std::uint64_t n = std::min(o.window, o.maxSteps - done);
     engine.run(n);
     done += n;

@@ -7,6 +7,7 @@
 //      while the stress re-stabilises; if p then drifts from σ0 by more than the tolerance, an isotropic
 //      re-servo to σ0 (which moves e by a few 1e-5 with these stiff contacts); both e and p are reported.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "CundallStrack.h"
@@ -26,6 +27,9 @@ struct ConsolidationOptions {
   double unbalancedTolerance = 1e-3;   // unbalanced-force ratio for equilibrium
   double maxStrainPerStep = 1e-4;      // servo cap per step
   std::uint64_t maxStepsPerStage = 2'000'000;
+  // Polled every 100 steps in every stage: true throws Error(Interrupted) (the run drops the task
+  // and a resume consolidates it again, bit-identically).
+  std::function<bool()> stopRequested;
 };
 
 struct ConsolidationResult {
@@ -58,6 +62,7 @@ struct RestabiliseOptions {
   std::uint64_t maxSteps = 100'000;
   double pressureChange = 0.002;    // 0.2 % ...
   std::uint64_t window = 1000;      // ... per 1000 steps
+  std::function<bool()> stopRequested;  // polled every window: true throws Error(Interrupted)
 };
 ConsolidationResult restabilise(Engine& engine, const ContactParams& law, const RestabiliseOptions& options);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "Error.h"
+
 namespace sgf {
 
 CompressionResult compressIsotropically(Engine& engine, const CompressionOptions& o) {
@@ -12,6 +14,7 @@ CompressionResult compressIsotropically(Engine& engine, const CompressionOptions
   double stiffness = 0;
   for (std::uint64_t k = 0; k < o.maxSteps; ++k) {
     if (k % refresh == 0) stiffness = engine.isotropicStiffness();
+    if (k % o.checkInterval == 0) pollStop(o.stopRequested);
     const Mat3 sigma = engine.stress();
     Mat3 l = Mat3::Zero();
     bool within = true;

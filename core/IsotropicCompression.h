@@ -4,6 +4,7 @@
 // packing's current stiffness (Engine::isotropicStiffness): a gas-like cloud is compressed at the cap,
 // and near jamming the servo takes a fixed fraction of the remaining error per step whatever the stiffness.
 #include <cstdint>
+#include <functional>
 
 #include "Engine.h"
 
@@ -18,6 +19,7 @@ struct CompressionOptions {
   std::uint64_t maxSteps = 2'000'000;
   std::uint64_t checkInterval = 100; // steps between stiffness updates and equilibrium checks
   double stopAtVoidRatio = 0;        // > 0: stop as soon as e ≤ this (friction reduction to a target e0)
+  std::function<bool()> stopRequested;  // polled every checkInterval steps: true throws Error(Interrupted)
 };
 
 struct CompressionResult {

@@ -72,7 +72,8 @@ std::string checkpointPath(const std::string& storePath, std::size_t task) {
   return checkpointDirectory(storePath) + "/task-" + std::to_string(task) + ".bin";
 }
 
-void writeCheckpoint(const std::string& path, const CheckpointHeader& header, const std::string& payload) {
+void writeCheckpoint(const std::string& path, const CheckpointHeader& header, const std::string& payload,
+                     const std::function<void()>& midWrite) {
   std::string data(kMagic, sizeof kMagic);
   putU64(data, header.campaign);
   putU64(data, header.task);
@@ -86,7 +87,13 @@ void writeCheckpoint(const std::string& path, const CheckpointHeader& header, co
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("cannot create " + temp, path);
   try {
-    writeAll(fd, data, temp);
+    if (midWrite) {
+      writeAll(fd, data.substr(0, data.size() / 2), temp);
+      midWrite();
+      writeAll(fd, data.substr(data.size() / 2), temp);
+    } else {
+      writeAll(fd, data, temp);
+    }
     if (::fsync(fd) != 0) fail("fsync failed", temp);
   } catch (...) {
     ::close(fd);

@@ -7,6 +7,7 @@
 //   producer (sgf-mc version and git revision: a checkpoint only reloads bit-identically on the binary
 //   that wrote it), the payload's size and its FNV-1a checksum.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace sgf {
@@ -27,7 +28,9 @@ std::string checkpointPath(const std::string& storePath, std::size_t task);
 
 /// Writes header + payload atomically at `path` (its folder must exist). Throws Error(Runtime) naming
 /// the path on any failure, leaving the previous file, if any, untouched.
-void writeCheckpoint(const std::string& path, const CheckpointHeader& header, const std::string& payload);
+/// `midWrite` (tests) runs once half of the temporary file is written.
+void writeCheckpoint(const std::string& path, const CheckpointHeader& header, const std::string& payload,
+                     const std::function<void()>& midWrite = {});
 
 struct CheckpointRead {
   bool found = false;    // a file exists at the path

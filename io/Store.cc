@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,8 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
+#include <thread>
 
 #include "CampaignStoreCheck.h"
 #include "Hdf5.h"
@@ -393,15 +396,36 @@ std::string stopReasonText(StopReason code) {
   return "other";
 }
 
-StoreRunLock::StoreRunLock(const std::string& storePath) {
+StoreRunLock::StoreRunLock(const std::string& storePath, double waitSeconds) {
   const std::string path = storePath + ".lock";
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) return;  // an unwritable folder: the store's own creation reports it
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  const auto start = std::chrono::steady_clock::now();
+  while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < waitSeconds) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
+    char holder[128] = {};
+    const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+    std::string who(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
+    while (!who.empty() && (who.back() == '\n' || who.back() == '\0')) who.pop_back();
     ::close(fd_);
     fd_ = -1;
+    std::ostringstream wait;
+    wait << waitSeconds;
     throw Error(ErrorKind::BadInput, storePath + ": another run holds this store (" + path +
-                                         "); accepted: one run per store at a time");
+                                         (who.empty() ? "" : ", " + who) + ", still after " + wait.str() +
+                                         " s); accepted: one run per store at a time; if that run is "
+                                         "stopping, retry in a minute");
+  }
+  char host[64] = {};
+  ::gethostname(host, sizeof host - 1);
+  const std::string me = "pid " + std::to_string(::getpid()) + " on " + host + "\n";
+  // The holder's name only serves a waiting run's message: a failure to write it is of no consequence.
+  if (::ftruncate(fd_, 0) == 0) {
+    const ssize_t written = ::pwrite(fd_, me.data(), me.size(), 0);
+    (void)written;
   }
 }
 

@@ -140,8 +140,11 @@ class StoreWriter {
 /// beside a running campaign. flock(2): released when the holder exits, also on kill -9.
 class StoreRunLock {
  public:
-  /// Throws Error(BadInput) naming the store when another process holds it (another run).
-  explicit StoreRunLock(const std::string& storePath);
+  /// Waits up to `waitSeconds` for a holder to let go (the ranks of a run whose mpirun was just
+  /// killed end within a second), then throws Error(BadInput) naming the store, the holder's pid and
+  /// host, and when to retry. The holder writes "pid <pid> on <host>" into the lock file.
+  explicit StoreRunLock(const std::string& storePath, double waitSeconds = kWaitSeconds);
+  static constexpr double kWaitSeconds = 5;
   ~StoreRunLock();
   StoreRunLock(const StoreRunLock&) = delete;
   StoreRunLock& operator=(const StoreRunLock&) = delete;

@@ -16,7 +16,7 @@ target_link_libraries(sgf-mc PRIVATE sgf_mc)
 set_target_properties(sgf-mc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_sources(sgf_mc PRIVATE RealizationRun.cc verb_triaxial.cc)
 # The farm (issue 7): plan, MPI master/worker scheduling, progress, the status verb.
-target_sources(sgf_mc PRIVATE Plan.cc Farm.cc Progress.cc verb_status.cc)
+target_sources(sgf_mc PRIVATE Plan.cc Farm.cc Interrupt.cc Progress.cc verb_status.cc)
 # The analysis stage's command line (issue 8).
 target_sources(sgf_mc PRIVATE verb_analyze.cc)
 # Parameter-point campaigns (issue 9): the calibration driver; Morris runs through the plan alone.

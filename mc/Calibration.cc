@@ -233,18 +233,19 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
     // A batch that throws here throws on rank 0 too (runFarm's collective steps agree): keep in step
     // with rank 0 until its stop message, then rethrow.
     std::exception_ptr failure;
+    bool interrupted = false;
     for (;;) {
       Batch batch;
       if (!broadcastBatch(batch, np)) break;
       if (failure) continue;
       try {
-        runBatch(spec, factory, options, batch);
+        interrupted = runBatch(spec, factory, options, batch).interrupted || interrupted;
       } catch (...) {
         failure = std::current_exception();
       }
     }
     if (failure) std::rethrow_exception(failure);
-    return 0;
+    return interrupted ? Error::kInterruptedExitCode : 0;
   }
 
   // Rank 0: what the store holds already (a resume), then the optimiser.
@@ -310,8 +311,10 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
     result = optimise(evaluate, cache, observe);
   } catch (const Interrupted&) {
     broadcastStop();
-    std::cerr << "sgf-mc: interrupted, resume with the same command (store " << spec.storePath << ")" << std::endl;
-    return 0;
+    int ranks = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    std::cerr << "sgf-mc: " << interruptedLine(ranks, "(store " + spec.storePath + ")") << std::endl;
+    return Error::kInterruptedExitCode;
   } catch (...) {
     broadcastStop();
     throw;

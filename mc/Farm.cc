@@ -44,13 +44,6 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // ---------------------------------------------------------------------------------------------------
-// Interruption flag
-
-volatile sig_atomic_t gInterrupt = 0;
-
-extern "C" void onInterruptSignal(int) { gInterrupt = 1; }
-
-// ---------------------------------------------------------------------------------------------------
 // Test hooks
 
 std::uint64_t envCount(const char* name) {
@@ -66,6 +59,8 @@ struct Hooks {
   std::uint64_t killDuringWrite = envCount("SGF_TEST_KILL_DURING_WRITE");
   std::uint64_t killMidTask = envCount("SGF_TEST_KILL_MID_TASK");
   std::uint64_t interruptAfterTasks = envCount("SGF_TEST_INTERRUPT_AFTER_TASKS");
+  std::uint64_t killDuringCheckpoint = envCount("SGF_TEST_KILL_DURING_CHECKPOINT");
+  std::uint64_t checkpoints = 0;  // checkpoint writes begun
   std::uint64_t written = 0;  // tasks this process has written completely
   std::uint64_t writes = 0;   // task writes begun
 };
@@ -176,6 +171,7 @@ class Runner {
     key_ = p.key;
     running_ = true;
     failed_ = false;
+    stale_ = false;
     reason_.clear();
     slices_ = 0;
     started_ = lastCheckpoint_ = Clock::now();
@@ -215,6 +211,13 @@ class Runner {
     try {
       finished = task_->advance(options_.sliceSteps);
     } catch (const Error& e) {
+      if (e.kind() == ErrorKind::Interrupted) {
+        // Stopped inside a stage that cannot be split: the task's state is half-way through it, so
+        // it is not checkpointed; it resumes from its last checkpoint (or from the start).
+        stale_ = true;
+        compute_ += secondsSince(t0);
+        return false;
+      }
       if (!recoverable(e)) throw;
       fail(e.what());
       finished = true;
@@ -271,7 +274,7 @@ class Runner {
 
   // Interrupted: checkpoint the running task (if it can be saved) and drop it; it stays pending.
   void abandon() {
-    if (running_ && task_ && !failed_) checkpoint();
+    if (running_ && task_ && !failed_ && !stale_) checkpoint();
     task_.reset();
     running_ = false;
   }
@@ -290,7 +293,10 @@ class Runner {
     std::ostringstream out;
     task_->save(out);
     header_.task = key_.index;
-    writeCheckpoint(checkpointPath(spec_.storePath, key_.index), header_, out.str());
+    const std::uint64_t write = ++hooks_.checkpoints;
+    writeCheckpoint(checkpointPath(spec_.storePath, key_.index), header_, out.str(), [&] {
+      if (hooks_.killDuringCheckpoint && write == hooks_.killDuringCheckpoint) killSelf();
+    });
     lastCheckpoint_ = Clock::now();
     write_ += secondsSince(t0);
   }
@@ -305,7 +311,7 @@ class Runner {
   CheckpointHeader header_;
   TaskKey key_;
   std::unique_ptr<Task> task_;
-  bool running_ = false, failed_ = false;
+  bool running_ = false, failed_ = false, stale_ = false;
   std::string reason_;
   std::uint64_t slices_ = 0;
   Clock::time_point started_, lastCheckpoint_;
@@ -455,6 +461,16 @@ MasterResult runMaster(const CampaignSpec& spec, const FarmPlan& plan, const Far
 // A worker (rank > 0).
 
 void runWorker(Runner& runner) {
+  // A consolidation on this rank serves no messages for tens of seconds: it looks for the master's
+  // INTERRUPT itself (the loop below receives it).
+  setInterruptProbe([] {
+    int flag = 0;
+    MPI_Iprobe(0, kTagInterrupt, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+    return flag != 0;
+  });
+  struct ProbeOff {
+    ~ProbeOff() { setInterruptProbe({}); }
+  } probeOff;
   std::deque<std::size_t> mine;
   bool stop = false, interruptAsked = false, interrupted = false;
   Backoff backoff;
@@ -521,7 +537,8 @@ std::string parentFolder(const std::string& path) {
 }
 
 // Removes checkpoints of tasks that will not run (a kill between a task's status and the removal of
-// its checkpoint leaves one behind).
+// its checkpoint leaves one behind), and every checkpoint temporary (a kill during a checkpoint's write
+// leaves one; this run holds the lock, so no other process writes them).
 void sweepCheckpoints(const std::string& dir, const std::vector<bool>& toRun) {
   DIR* d = ::opendir(dir.c_str());
   if (!d) return;
@@ -529,27 +546,16 @@ void sweepCheckpoints(const std::string& dir, const std::vector<bool>& toRun) {
   while (const dirent* e = ::readdir(d)) {
     unsigned long long task = 0;
     char tail[8] = {};
-    if (std::sscanf(e->d_name, "task-%llu.bi%1s", &task, tail) == 2 && std::string(e->d_name).ends_with(".bin") &&
-        (task >= toRun.size() || !toRun[task]))
-      stale.push_back(dir + "/" + e->d_name);
+    const std::string name = e->d_name;
+    if (std::sscanf(e->d_name, "task-%llu.bi%1s", &task, tail) == 2 &&
+        ((name.ends_with(".bin") && (task >= toRun.size() || !toRun[task])) || name.find(".bin.tmp-") != std::string::npos))
+      stale.push_back(dir + "/" + name);
   }
   ::closedir(d);
   for (const std::string& f : stale) ::unlink(f.c_str());
 }
 
 }  // namespace
-
-void installInterruptHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = onInterruptSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGUSR1, &sa, nullptr);
-}
-
-bool interruptRequested() { return gInterrupt != 0; }
-void clearInterrupt() { gInterrupt = 0; }
 
 FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const FarmOptions& options) {
   const auto wall0 = Clock::now();
@@ -567,6 +573,10 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
   // holds the store's run lock until the store is closed.
   std::optional<StoreRunLock> runLock;
   StoppingState stopping(spec, plan);
+  int nothingToRun = 0;
+  FarmSummary summary;
+  summary.total = plan.tasks.size();
+  summary.ranks = ranks;
   collectively([&] {
     if (rank != 0) return;
     runLock.emplace(path);
@@ -586,21 +596,48 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
       if (!(reader.layout() == storeLayout(spec)))
         badInput(path + ": the store's layout (tasks, CSAs, cycle cap, sieves) does not fit campaign " +
                  spec.sourcePath + "; accepted: the store this campaign created");
+      // What earlier runs finished decides which levels have stopped already, and whether anything is
+      // left to run: decided read-only, so that a complete store in a read-only place is a no-op.
+      const std::vector<TaskStatus> status = reader.statuses();
+      if (stopping.active())
+        for (std::size_t t = 0; t < status.size(); ++t)
+          if (status[t] != TaskStatus::Pending)
+            stopping.record(t, status[t] == TaskStatus::Failed, liquefiedNu(reader.realization(t), spec.test.nuCriterion));
+      nothingToRun = 1;
+      for (std::size_t i : plan.order)
+        if ((status.at(i) == TaskStatus::Pending || (status[i] == TaskStatus::Failed && options.retryFailed)) &&
+            !stopping.notNeeded(i))
+          nothingToRun = 0;
+      for (TaskStatus st : status) {
+        if (st == TaskStatus::Done) ++summary.done;
+        else if (st == TaskStatus::Failed) ++summary.failed;
+        else ++summary.pending;
+      }
+      if (nothingToRun) {
+        // What a kill after the last task's write left behind (a no-op where nothing can be removed).
+        sweepCheckpoints(ckDir, std::vector<bool>(status.size(), false));
+        removeDirectoryIfEmpty(ckDir);
+        return;
+      }
       if (reader.info().gitRevision != SGF_GIT_REVISION || reader.info().version != SGF_VERSION)
         std::cerr << "sgf-mc: warning: the store was created by sgf-mc " << reader.info().version << " (git "
                   << reader.info().gitRevision << "), this is " << SGF_VERSION << " (git " << SGF_GIT_REVISION
                   << "): results are bit-identical only on the same binary" << std::endl;
     }
     ensureDirectory(ckDir);
-    if (stopping.active()) {
-      // What earlier runs finished decides which levels have stopped already.
-      const StoreReader reader(path);
-      const std::vector<TaskStatus> status = reader.statuses();
-      for (std::size_t t = 0; t < status.size(); ++t)
-        if (status[t] != TaskStatus::Pending)
-          stopping.record(t, status[t] == TaskStatus::Failed, liquefiedNu(reader.realization(t), spec.test.nuCriterion));
-    }
   });
+
+  MPI_Bcast(&nothingToRun, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (nothingToRun) {
+    unsigned long long counts[3] = {summary.done, summary.failed, summary.pending};
+    MPI_Bcast(counts, 3, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    summary.done = counts[0], summary.failed = counts[1], summary.pending = counts[2];
+    summary.wallSeconds = secondsSince(wall0);
+    if (rank == 0 && options.progress)
+      std::cerr << "sgf-mc: campaign " << spec.name << ": " << plan.tasks.size() << " tasks; store " << path
+                << " (resumed: " << summary.done << " done, " << summary.failed << " failed, 0 to run)" << std::endl;
+    return summary;
+  }
 
   // 2. Every rank opens it with the MPI-IO driver (collective).
   std::optional<StoreWriter> store;
@@ -608,9 +645,7 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
 
   // 3. Rank 0 reads the task table and queues what is to run, longest expected first.
   std::deque<std::size_t> queue;
-  FarmSummary summary;
-  summary.total = plan.tasks.size();
-  summary.ranks = ranks;
+  summary.done = summary.failed = summary.pending = 0;
   std::size_t doneBefore = 0, failedBefore = 0;
   collectively([&] {
     if (rank != 0) return;
@@ -687,8 +722,11 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0) {
     if (s.interrupted) {
-      std::cerr << "sgf-mc: interrupted, resume with the same command (" << s.done << " done, " << s.failed
-                << " failed, " << s.pending << " pending; store " << spec.storePath << ")" << std::endl;
+      std::cerr << "sgf-mc: "
+                << interruptedLine(s.ranks, "(" + std::to_string(s.done) + " done, " + std::to_string(s.failed) +
+                                                " failed, " + std::to_string(s.pending) + " pending; store " +
+                                                spec.storePath + ")")
+                << std::endl;
     } else {
       std::cerr << "sgf-mc: campaign " << spec.name << " complete: " << s.done << " done, " << s.failed
                 << " failed (store " << spec.storePath;
@@ -696,7 +734,7 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
       std::cerr << ")" << std::endl;
     }
   }
-  return 0;
+  return s.interrupted ? Error::kInterruptedExitCode : 0;
 }
 
 // A partitioned campaign's threads are what the first worker's affinity mask allows (auto) or what

@@ -12,20 +12,27 @@
 // (`<store>.checkpoints/task-<i>.bin`, written every spec.checkpoint.interval seconds of its wall time)
 // restarts from it through the factory.
 //
-// Interruption: SIGTERM or SIGUSR1 (the job scripts' time-limit handler) sets a flag that every rank
-// checks between slices; the master spreads it, each rank checkpoints its running task, and runFarm
-// returns with `interrupted` set (exit 0, "interrupted, resume with the same command").
+// Interruption (mc/Interrupt.h): SIGTERM, SIGINT or SIGUSR1 (the job scripts' time-limit handler) sets
+// a flag that every rank checks between slices (consolidation polls it too); the master spreads it,
+// each rank checkpoints its running task, and runFarm returns with `interrupted` set (exit 3,
+// "interrupted by SIGTERM, resume with `<command>`").
+//
+// Nothing to run (every task of the plan done, or failed and not retried): runFarm reads the store
+// and returns without its lock, its checkpoint folder or a write, so a complete store in a read-only
+// place is a no-op.
 //
 // Test hooks (environment, every rank counts for itself; the process raises SIGKILL on itself):
 //   SGF_TEST_KILL_AFTER_TASKS=k     after its k-th task is completely written
 //   SGF_TEST_KILL_DURING_WRITE=k    in its k-th task write, after the results, before outcome/status
 //   SGF_TEST_KILL_MID_TASK=s        once a task has run s steps (slices × slice size): checkpoint, kill
+//   SGF_TEST_KILL_DURING_CHECKPOINT=k  in its k-th checkpoint write, half-way through the temporary file
 //   SGF_TEST_INTERRUPT_AFTER_TASKS=k  raise SIGUSR1 on itself after its k-th task (the clean path)
 #include <cstdint>
 #include <functional>
 #include <string>
 
 #include "Campaign.h"
+#include "Interrupt.h"
 #include "Plan.h"
 #include "Task.h"
 
@@ -60,7 +67,7 @@ struct FarmSummary {
 /// a failure inside the run loop aborts the job (MPI_Abort, exit 1): the resume finishes it.
 FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const FarmOptions& options);
 
-/// runFarm with rank 0's closing message; the exit code (0 also when interrupted).
+/// runFarm with rank 0's closing message; the exit code (0 complete, 3 interrupted).
 int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const FarmOptions& options);
 
 struct RunRequest {
@@ -75,9 +82,5 @@ struct RunRequest {
 /// (called on every rank before anything is written, so a factory that cannot be made writes nothing).
 int runCampaignCommand(const RunRequest& request, const std::function<TaskFactory()>& makeFactory);
 
-/// Installs the SIGTERM/SIGUSR1 handlers (runFarm does it); interruptRequested() reads the flag.
-void installInterruptHandlers();
-bool interruptRequested();
-void clearInterrupt();
 
 }  // namespace sgf

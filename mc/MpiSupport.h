@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "Error.h"
+#include "Interrupt.h"
 
 namespace sgf {
 
@@ -27,6 +28,7 @@ class MpiSession {
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
       owner_ = true;
+      watchLauncher();
     }
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);

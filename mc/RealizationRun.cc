@@ -8,6 +8,7 @@
 #include "CampaignPlan.h"
 #include "Consolidation.h"
 #include "Error.h"
+#include "Interrupt.h"
 #include "PackingText.h"
 #include "ParticleSizeDistribution.h"
 #include "SampleGenerator.h"
@@ -19,6 +20,16 @@ namespace {
 constexpr std::uint64_t kRunMagic = 0x33304e5552474753ull;  // "SGGRUN03" (03: the packing's before/after state)
 
 bool recoverable(const Error& e) { return e.kind() == ErrorKind::Numerical || e.kind() == ErrorKind::Physical; }
+
+// Consolidation and re-stabilisation run as one slice of the farm: they poll the interrupt themselves.
+ConsolidationOptions interruptible(ConsolidationOptions o) {
+  o.stopRequested = interruptPending;
+  return o;
+}
+RestabiliseOptions interruptible(RestabiliseOptions o) {
+  o.stopRequested = interruptPending;
+  return o;
+}
 
 std::vector<double> covPerSieve(const CampaignSpec& spec, std::size_t covIndex) {
   const CovLevel& level = spec.sample.cov.at(covIndex);
@@ -102,12 +113,12 @@ void RealizationRun::prepareImported() {
   Engine engine(PeriodicCell(p.cell), engineSettings(spec_), law);
   for (std::size_t i = 0; i < p.radius.size(); ++i) engine.addParticle(p.position[i], p.radius[i], i);
   if (spec_.consolidation.mode == ConsolidationMode::AsIs) {
-    result_.consolidation = restabilise(engine, law, restabiliseOptions(spec_));
+    result_.consolidation = restabilise(engine, law, interruptible(restabiliseOptions(spec_)));
   } else {
     engine.prepare();
     const double e = engine.voidRatio(), pressure = engine.meanStress(), z = engine.coordinationNumber();
     try {
-      result_.consolidation = consolidate(engine, law, consolidationOptions(spec_));
+      result_.consolidation = consolidate(engine, law, interruptible(consolidationOptions(spec_)));
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::Physical) throw;
       throw Error(ErrorKind::Physical, std::string(e.what()) + "; or keep the packing as it is: consolidation.mode: as_is");
@@ -143,7 +154,7 @@ void RealizationRun::prepareSample() {
   const ContactParams law = contactParams(spec_);
   Engine engine(sample.cell(), engineSettings(spec_), law);
   for (std::size_t i = 0; i < sample.count; ++i) engine.addParticle(sample.position[i], sample.radius[i], i);
-  result_.consolidation = consolidate(engine, law, consolidationOptions(spec_));
+  result_.consolidation = consolidate(engine, law, interruptible(consolidationOptions(spec_)));
   result_.steps += result_.consolidation.steps;
   consolidated_.emplace(std::move(engine));
   result_.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

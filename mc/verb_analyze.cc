@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
+#include <vector>
 
 #include "AnalysisReport.h"
 #include "AnalysisStore.h"
@@ -95,6 +97,55 @@ int analyze(const Options& o) {
   return 0;
 }
 
+// What a failing analyze made in its output folder is removed again: the folders it created (and
+// everything in them), else the files that were not there before. Files it overwrote stay overwritten.
+class OutputGuard {
+ public:
+  explicit OutputGuard(const std::filesystem::path& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      created_ = p;
+      if (p == p.parent_path()) break;
+    }
+    if (created_.empty() && fs::is_directory(dir, ec)) {
+      dir_ = dir;
+      for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+           it.increment(ec))
+        before_.insert(it->path());
+    }
+  }
+  void failed() const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!created_.empty()) {
+      fs::remove_all(created_, ec);
+      return;
+    }
+    if (dir_.empty()) return;
+    std::vector<fs::path> added;
+    for (auto it = fs::recursive_directory_iterator(dir_, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
+      if (!before_.count(it->path())) added.push_back(it->path());
+    // Deepest first, so that a new folder is empty when its turn comes.
+    for (auto p = added.rbegin(); p != added.rend(); ++p) fs::remove_all(*p, ec);
+  }
+
+ private:
+  std::filesystem::path created_, dir_;
+  std::set<std::filesystem::path> before_;
+};
+
+int analyzeLeavingNothingOnFailure(const Options& o) {
+  const OutputGuard guard(o.out.empty() ? defaultOutput(o.store) : o.out);
+  try {
+    return analyze(o);
+  } catch (...) {
+    guard.failed();
+    throw;
+  }
+}
+
 }  // namespace
 
 Action addAnalyzeVerb(CLI::App& app) {
@@ -107,7 +158,7 @@ Action addAnalyzeVerb(CLI::App& app) {
   sub->add_flag("--idriss", o->idriss, "also fit the Idriss exponent t of δ = N^(−t) per test");
   sub->add_flag("--no-store", o->noStore, "leave the store untouched (no /analysis group, no side file)");
   sub->add_flag("--quiet", o->quiet, "print only where the report went");
-  return [o] { return analyze(*o); };
+  return [o] { return analyzeLeavingNothingOnFailure(*o); };
 }
 
 }  // namespace sgf::cli

@@ -6,8 +6,8 @@
 #
 # Time limit: Slurm sends SIGUSR1 to this script (--signal=B:USR1@300: 5 minutes) before the
 # wall-clock limit; the trap forwards it to mpirun, which forwards it to every rank: each rank
-# checkpoints its running task (<store>.checkpoints/) and sgf-mc exits 0 with "interrupted, resume with
-# the same command". The script then requeues the job (scontrol requeue; the job must be requeueable,
+# checkpoints its running task (<store>.checkpoints/) and sgf-mc exits 3 with "interrupted by SIGUSR1,
+# resume with `...`". The script then requeues the job (scontrol requeue; the job must be requeueable,
 # hence --requeue) or resubmits it, and the next run resumes: done tasks are skipped, checkpointed
 # tasks continue where they stopped. A campaign that is complete ends the chain.
 #
@@ -78,10 +78,8 @@ args+=("${extra_args[@]}")
 
 echo "campaign.sbatch: job ${SLURM_JOB_ID:-?} (restart ${SLURM_RESTART_COUNT:-0}) on $(hostname): $np ranks x $threads cores, $campaign"
 
-interrupted=0
 pid=
 on_limit() {
-  interrupted=1
   echo "campaign.sbatch: time limit near: asking sgf-mc to checkpoint and stop"
   [ -n "$pid" ] && kill -USR1 "$pid" 2> /dev/null
 }
@@ -98,19 +96,20 @@ done
 trap - USR1 TERM
 echo "campaign.sbatch: sgf-mc exited with $rc"
 
-if [ "$interrupted" = 1 ] && [ "$rc" = 0 ]; then
+# 3: sgf-mc stopped cleanly on a signal and its store resumes (README, "The command line").
+if [ "$rc" = 3 ]; then
   restarts=${SLURM_RESTART_COUNT:-0}
   if [ "$restarts" -ge "${SGF_MAX_REQUEUES:-20}" ]; then
     echo "campaign.sbatch: $restarts restarts already: not requeueing; resubmit to go on" >&2
-    exit 0
+    exit "$rc"
   fi
   case "${SGF_REQUEUE:-requeue}" in
     requeue)
       echo "campaign.sbatch: requeueing job $SLURM_JOB_ID"
-      scontrol requeue "$SLURM_JOB_ID" ;;
+      scontrol requeue "$SLURM_JOB_ID" && exit 0 ;;
     resubmit)
       echo "campaign.sbatch: resubmitting"
-      sbatch --dependency=afterany:"$SLURM_JOB_ID" "${SGF_SCRIPT:-$0}" "$campaign" ;;
+      sbatch --dependency=afterany:"$SLURM_JOB_ID" "${SGF_SCRIPT:-$0}" "$campaign" && exit 0 ;;
     none) ;;
     *) echo "campaign.sbatch: SGF_REQUEUE must be requeue, resubmit or none" >&2 ;;
   esac

@@ -38,6 +38,37 @@ TEST(Consolidation, ReachesSigma0AndE0AndEndsWithTheCalibratedLaw) {
   }
 }
 
+// A signal must take effect within a slice of the farm, also inside consolidation (one unsplittable
+// slice): the poll is asked every 100 steps of every stage, and a yes ends it at once.
+TEST(Consolidation, AStopRequestEndsItWithinAHundredSteps) {
+  for (const int after : {1, 7}) {
+    ContactParams calibrated = test::law(true, 15);
+    Engine e = test::cloud(600, 0.3, Mat3::Identity(), calibrated, test::settings(), 11);
+    ConsolidationOptions o;
+    o.targetVoidRatio = 0.62;
+    int polls = 0;
+    o.stopRequested = [&] { return ++polls >= after; };
+    try {
+      consolidate(e, calibrated, o);
+      FAIL() << "consolidation ran to its end";
+    } catch (const Error& error) {
+      EXPECT_EQ(error.kind(), ErrorKind::Interrupted);
+      EXPECT_EQ(error.exitCode(), 3);
+    }
+    EXPECT_EQ(polls, after);
+    EXPECT_LE(e.stepCount(), static_cast<std::uint64_t>(100 * after)) << after;
+  }
+  // Re-stabilisation (an imported packing kept as it is) polls once per window.
+  ContactParams law = test::law(true, 15);
+  Engine e = test::cloud(300, 0.3, Mat3::Identity(), law, test::settings(), 12);
+  RestabiliseOptions r;
+  r.pressureChange = 0;  // never settles: only the stop ends it early
+  int polls = 0;
+  r.stopRequested = [&] { return ++polls >= 3; };
+  EXPECT_THROW(restabilise(e, law, r), Error);
+  EXPECT_LE(e.stepCount(), 2 * r.window);
+}
+
 TEST(Consolidation, TooDenseATargetFailsNamingE0AndTheEReached) {
   try {
     consolidated(1e5, 0.40);

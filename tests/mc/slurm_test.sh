@@ -169,10 +169,33 @@ for attempt in 1 2 3; do
   echo "job $job: launch after the requeue refused (attempt $attempt), requeueing it again"
   scontrol requeue "$job" > /dev/null 2>&1 || break
 done
-grep -q "interrupted, resume with the same command" limit.log || fail "job $job was not interrupted cleanly"
+grep -q "interrupted by SIGUSR1, resume with \`" limit.log || fail "job $job was not interrupted cleanly"
+grep -q "sgf-mc exited with 3" limit.log || fail "job $job: the interruption did not exit with 3"
 grep -q "requeueing job $job" limit.log || fail "job $job did not requeue itself"
 grep -q "restart [1-9]" limit.log || fail "job $job did not run again after its requeue"
 "$sgfmc" status limit.h5 --json > limit.json || fail "no store after job $job"
 grep -q '"complete": true' limit.json || fail "the requeued job left the campaign incomplete: $(cat limit.json)"
+# Nothing lost or duplicated: every result dataset as an uninterrupted run of the same options has it.
+mpirun -n 2 --oversubscribe --mca mpi_yield_when_idle 1 "$fake" fake.yaml --output plain.h5 --fake-steps 20000 \
+       --fake-step-us 50 > plain.out 2>&1 || fail "the uninterrupted reference run failed: $(tail -n 3 plain.out)"
+HDF5_USE_FILE_LOCKING=FALSE /usr/bin/python3 - plain.h5 limit.h5 <<'PY' || fail "the requeued job's store differs from an uninterrupted run's"
+import sys, h5py, numpy as np
+timing = {"tasks/wall_seconds", "tests/wall_seconds", "run/ranks"}
+def datasets(path):
+    out = {}
+    def visit(name, obj):
+        if isinstance(obj, h5py.Dataset) and name not in timing:
+            v = np.asarray(obj[()])
+            out[name] = repr(v.tolist()).encode() if v.dtype == object else v.tobytes()
+    with h5py.File(path, "r") as f:
+        f.visititems(visit)
+    return out
+a, b = datasets(sys.argv[1]), datasets(sys.argv[2])
+bad = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+if bad:
+    print("differ:", " ".join(bad))
+    sys.exit(1)
+print(len(a), "result datasets equal")
+PY
 echo "job $job: interrupted, requeued, resumed, complete"
 echo "PASSED"

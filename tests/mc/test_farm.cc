@@ -170,8 +170,8 @@ TEST(Farm, InterruptCheckpointsExitsCleanlyAndResumes) {
   FakeRun run;
   // Rank 0's second task raises SIGUSR1 (what the job scripts' time-limit handler forwards).
   const test::RunResult r = run.go(2, "SGF_TEST_INTERRUPT_AFTER_TASKS=2", "--fake-steps 3000");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("interrupted, resume with the same command"), std::string::npos) << r.err;
+  ASSERT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("interrupted by SIGUSR1, resume with `"), std::string::npos) << r.err;
   EXPECT_GT(test::countOf(StoreReader(run.store()).statuses(), TaskStatus::Pending), 0u);
   const test::RunResult resumed = test::runFake(run.dir.path(), 2,
       "fake.yaml --output fake.h5 --fake-steps 3000 --slice-steps 100 --fake-step-us 20 --cost-spread");
@@ -185,7 +185,7 @@ TEST(Farm, InterruptCheckpointsExitsCleanlyAndResumes) {
 
 TEST(Farm, SigusrToMpiexecInterruptsEveryRank) {
   FakeRun run;
-  // mpiexec forwards SIGUSR1 to every rank; each checkpoints its task and the job exits 0.
+  // mpiexec forwards SIGUSR1 to every rank; each checkpoints its task and the job exits 3.
   const std::string capture = run.dir.path().string() + ".bg";
   const std::string cmd = "cd " + test::quote(run.dir.path().string()) +
       " && (env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + test::quote(SGF_MPIEXEC) +
@@ -200,8 +200,8 @@ TEST(Farm, SigusrToMpiexecInterruptsEveryRank) {
   ::kill(pid, SIGUSR1);
   job.join();
   const std::string err = test::readText(capture + ".err");
-  EXPECT_EQ(std::stoi(test::readText(capture + ".rc")), 0) << err;
-  EXPECT_NE(err.find("interrupted, resume with the same command"), std::string::npos) << err;
+  EXPECT_EQ(std::stoi(test::readText(capture + ".rc")), 3) << err;
+  EXPECT_NE(err.find("interrupted by SIGUSR1, resume with `"), std::string::npos) << err;
   bool any = false;
   for (const auto& e : test::fs::directory_iterator(run.store() + ".checkpoints"))
     any = any || e.path().filename().string().starts_with("task-");

@@ -223,6 +223,42 @@ TEST(Points, ConvergenceLaddersOneAtATimeOnCommonSamples) {
   EXPECT_NEAR(a.monteCarlo[0].standardError[0] / a.monteCarlo[0].standardError[2], std::sqrt(2.0), 1e-12);
 }
 
+// Kills at two moments (during a task's write, then mid-task during the resume) and a resume: every
+// result dataset as an uninterrupted run wrote it, for both kinds of point campaign stores.
+TEST(Points, MorrisAndConvergenceStoresResumeAfterTwoKillsToTheUninterruptedStore) {
+  for (const auto& [file, text] : {std::pair<std::string, std::string>{"m", morrisText(1)}, {"v", convergenceText()}}) {
+    const std::string args = file + ".yaml --fake-steps 200 --slice-steps 50";
+    test::TempDir plain, killed;
+    plain.write(file + ".yaml", text);
+    killed.write(file + ".yaml", text);
+    ASSERT_EQ(test::runFake(plain.path(), 2, args).code, 0) << file;
+    EXPECT_NE(test::runFake(killed.path(), 2, args, "SGF_TEST_KILL_DURING_WRITE=2").code, 0) << file;
+    const test::RunResult second = test::runFake(killed.path(), 2, args, "SGF_TEST_KILL_MID_TASK=100");
+    EXPECT_NE(second.code, 0) << file << ": " << second.err;
+    const test::RunResult resumed = test::runFake(killed.path(), 2, args);
+    ASSERT_EQ(resumed.code, 0) << file << ": " << resumed.err;
+    EXPECT_NE(resumed.err.find("resumes from its checkpoint"), std::string::npos) << resumed.err;
+    EXPECT_EQ(test::storeDifferences(plain.file(file + ".h5"), killed.file(file + ".h5")), "") << file;
+  }
+}
+
+// A calibration stopped by a signal exits 3 with the resume line; the resume ends in the history and
+// the store of an uninterrupted calibration.
+TEST(Points, AnInterruptedCalibrationResumesToTheUninterruptedStoreAndHistory) {
+  test::TempDir plain, stopped;
+  plain.write("c.yaml", calibrationText(14, "gauss_newton"));
+  stopped.write("c.yaml", calibrationText(14, "gauss_newton"));
+  ASSERT_EQ(test::runFake(plain.path(), 2, "c.yaml --fake-steps 200 --slice-steps 50").code, 0);
+  const test::RunResult r =
+      test::runFake(stopped.path(), 2, "c.yaml --fake-steps 200 --slice-steps 50", "SGF_TEST_INTERRUPT_AFTER_TASKS=3");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("interrupted by SIGUSR1, resume with `"), std::string::npos) << r.err;
+  const test::RunResult resumed = test::runFake(stopped.path(), 2, "c.yaml --fake-steps 200 --slice-steps 50");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(test::readText(stopped.file("c-calibration/history.csv")), test::readText(plain.file("c-calibration/history.csv")));
+  EXPECT_EQ(test::storeDifferences(plain.file("c.h5"), stopped.file("c.h5")), "");
+}
+
 TEST(Points, BadDesignsAreRefusedNamingTheKey) {
   test::TempDir dir;
   auto refuse = [&](const std::string& text, const std::string& expected) {

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -269,6 +270,51 @@ TEST(Checkpoint, AtomicRoundTripGuardedByItsHeader) {
   removeCheckpoint(path);
   EXPECT_FALSE(test::fs::exists(path));
   EXPECT_TRUE(removeDirectoryIfEmpty(dir.path().string()));
+}
+
+// A run whose mpirun was just killed holds the lock for a moment: a resume waits for it (bounded); a
+// holder that stays is named, with when to retry.
+TEST(StoreRunLock, WaitsForAHolderThatEndsAndNamesOneThatStays) {
+  test::TempDir dir;
+  const std::string store = dir.file("s.h5");
+  const auto holder = [&](int seconds) {
+    int ready[2];
+    EXPECT_EQ(::pipe(ready), 0);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const StoreRunLock lock(store, 0);
+      char c = 1;
+      if (::write(ready[1], &c, 1) != 1) ::_exit(1);
+      ::sleep(static_cast<unsigned>(seconds));
+      ::_exit(0);
+    }
+    char c = 0;
+    EXPECT_EQ(::read(ready[0], &c, 1), 1);
+    ::close(ready[0]);
+    ::close(ready[1]);
+    return pid;
+  };
+  const pid_t ending = holder(1);
+  const auto t0 = std::chrono::steady_clock::now();
+  { const StoreRunLock lock(store); }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(waited, 0.5);
+  EXPECT_LT(waited, StoreRunLock::kWaitSeconds);
+  ::waitpid(ending, nullptr, 0);
+
+  const pid_t staying = holder(60);
+  try {
+    const StoreRunLock lock(store, 0.3);
+    ADD_FAILURE() << "a second run took the lock";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.exitCode(), 2);
+    EXPECT_NE(m.find("another run holds this store"), std::string::npos) << m;
+    EXPECT_NE(m.find("pid " + std::to_string(staying) + " on "), std::string::npos) << m;
+    EXPECT_NE(m.find("retry in a minute"), std::string::npos) << m;
+  }
+  ::kill(staying, SIGKILL);
+  ::waitpid(staying, nullptr, 0);
 }
 
 }  // namespace
