@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 #include "Error.h"
@@ -20,7 +21,6 @@ CompressionOptions servo(const ConsolidationOptions& o) {
   c.unbalancedTolerance = o.unbalancedTolerance;
   c.maxStrainPerStep = o.maxStrainPerStep;
   c.maxSteps = o.maxStepsPerStage;
-  c.stopRequested = o.stopRequested;
   return c;
 }
 
@@ -41,10 +41,53 @@ CompressionOptions servo(const ConsolidationOptions& o) {
                   "loosen consolidation.unbalanced_tolerance");
 }
 
-void settle(Engine& e, const ConsolidationOptions& o) {
+std::string stateText(const Engine& e, const ConsolidationOptions& o, double mu) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "friction " << mu << "°, p = " << e.meanStress() / 1e3 << " kPa (σ0 " << o.sigma0 / 1e3 << "), e = "
+    << e.voidRatio() << " (e0 " << o.targetVoidRatio << "), unbalanced force ratio " << e.unbalancedForceRatio();
+  return s.str();
+}
+
+// What every stage polls (every 100 steps): the interrupt, and the steps against the plan's
+// expectation, so that a consolidation that makes no progress says so and ends instead of running on
+// silently for hours.
+class Watch {
+ public:
+  Watch(const Engine& e, const ConsolidationOptions& o) : e_(e), o_(o), start_(e.stepCount()) {}
+  void friction(double mu) { mu_ = mu; }
+  bool operator()() {
+    if (o_.expectedSteps > 0) {
+      const std::uint64_t steps = e_.stepCount() - start_;
+      // A raised consolidation.max_steps raises the bound with it: the user expects a long consolidation.
+      const double raised = std::max(1.0, static_cast<double>(o_.maxStepsPerStage) / ConsolidationOptions{}.maxStepsPerStage);
+      const auto bound = static_cast<std::uint64_t>(raised * static_cast<double>(o_.expectedSteps * ConsolidationOptions::kNoProgressFactor));
+      if (steps >= bound)
+        throw Error(ErrorKind::Numerical,
+                    "consolidation made no progress in " + std::to_string(steps) + " steps (the plan expects " +
+                        std::to_string(o_.expectedSteps) + "; at " + stateText(e_, o_, mu_) +
+                        "): lower numerics.time_step_factor, or raise consolidation.max_steps if the contacts are "
+                        "much stiffer than the calibrated law's");
+      while (o_.onSlow && next_ < ConsolidationOptions::kNoProgressFactor && steps >= next_ * o_.expectedSteps) {
+        o_.onSlow("consolidation slower than planned: step " + std::to_string(steps) + ", " + std::to_string(next_) +
+                  " times the plan's " + std::to_string(o_.expectedSteps) + ", at " + stateText(e_, o_, mu_));
+        next_ *= 2;
+      }
+    }
+    return o_.stopRequested && o_.stopRequested();
+  }
+
+ private:
+  const Engine& e_;
+  const ConsolidationOptions& o_;
+  std::uint64_t start_, next_ = 2;
+  double mu_ = o_.initialFrictionDeg;
+};
+
+void settle(Engine& e, const ConsolidationOptions& o, const std::function<bool()>& poll) {
   e.setVelocityGradient(Mat3::Zero());
   for (std::uint64_t k = 0; k < o.maxStepsPerStage; k += 100) {
-    pollStop(o.stopRequested);
+    pollStop(poll);
     e.run(100);
     if (e.unbalancedForceRatio() <= o.unbalancedTolerance) return;
   }
@@ -58,12 +101,18 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   r.voidRatioBefore = engine.voidRatio();
   ContactParams law = calibrated;
   law.frictionDeg = o.initialFrictionDeg;
+  Watch watch(engine, o);
+  const std::function<bool()> poll = [&watch] { return watch(); };
+  const auto watched = [&](CompressionOptions c) {
+    c.stopRequested = poll;
+    return c;
+  };
   law.rolling = calibrated.rolling && o.rollingDuringCompression;
   law.twisting = calibrated.twisting && o.rollingDuringCompression;
   engine.setContactParams(law);
 
   // 1. Compression at the initial friction.
-  CompressionResult c = compressIsotropically(engine, servo(o));
+  CompressionResult c = compressIsotropically(engine, watched(servo(o)));
   if (!c.converged) notSettled(engine, o, o.initialFrictionDeg);
   r.voidRatioInitial = engine.voidRatio();
   if (r.voidRatioInitial < o.targetVoidRatio) {
@@ -81,7 +130,7 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   }
 
   // 2. Friction reduction at σ0 until e ≤ e0.
-  CompressionOptions toTarget = servo(o);
+  CompressionOptions toTarget = watched(servo(o));
   toTarget.stopAtVoidRatio = o.targetVoidRatio;
   double mu = o.initialFrictionDeg;
   while (engine.voidRatio() > o.targetVoidRatio) {
@@ -91,6 +140,7 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
     if (mu < o.minFrictionDeg) mu = 0;
     law.frictionDeg = mu;
     engine.setContactParams(law);
+    watch.friction(mu);
     ++r.frictionSteps;
     c = compressIsotropically(engine, toTarget);
     if (!c.reachedVoidRatio && !c.converged)
@@ -100,10 +150,11 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
 
   // 3. Calibrated parameters at constant volume, re-servo when p drifted.
   engine.setContactParams(calibrated);
-  settle(engine, o);
+  watch.friction(calibrated.frictionDeg);
+  settle(engine, o, poll);
   if (std::abs(engine.meanStress() - o.sigma0) > o.pressureTolerance * o.sigma0) {
-    compressIsotropically(engine, servo(o));
-    settle(engine, o);
+    compressIsotropically(engine, watched(servo(o)));
+    settle(engine, o, poll);
     r.reServoed = true;
   }
   r.voidRatio = engine.voidRatio();

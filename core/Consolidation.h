@@ -30,6 +30,13 @@ struct ConsolidationOptions {
   // Polled every 100 steps in every stage: true throws Error(Interrupted) (the run drops the task
   // and a resume consolidates it again, bit-identically).
   std::function<bool()> stopRequested;
+  // The plan's expectation of the whole consolidation's steps (0: no watch). Past 2, 4, 8 and 16 times
+  // it `onSlow` gets a line on the state reached; past kNoProgressFactor times it (scaled up with
+  // maxStepsPerStage above its default) the consolidation stops with Error(Numerical) naming the state
+  // and the settings.
+  std::uint64_t expectedSteps = 0;
+  std::function<void(const std::string&)> onSlow;
+  static constexpr std::uint64_t kNoProgressFactor = 32;
 };
 
 struct ConsolidationResult {

@@ -123,6 +123,7 @@ public:
   /// Runs at most `maxSteps` steps; true once the stopping rule has ended the test.
   bool advance(std::uint64_t maxSteps);
   bool finished() const { return finished_; }
+  std::size_t cyclesCompleted() const { return tracker_.cycles().size(); }
   CyclicTestResult result() const;
   void save(std::ostream& out) const;
 

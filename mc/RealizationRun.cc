@@ -1,6 +1,9 @@
 #include "RealizationRun.h"
 
+#include <mpi.h>
+
 #include <chrono>
+#include <iostream>
 #include <cmath>
 #include <sstream>
 
@@ -21,9 +24,23 @@ constexpr std::uint64_t kRunMagic = 0x33304e5552474753ull;  // "SGGRUN03" (03: t
 
 bool recoverable(const Error& e) { return e.kind() == ErrorKind::Numerical || e.kind() == ErrorKind::Physical; }
 
-// Consolidation and re-stabilisation run as one slice of the farm: they poll the interrupt themselves.
-ConsolidationOptions interruptible(ConsolidationOptions o) {
+// Past this many of the plan's steps per cycle without a cycle closing, a cyclic test stops.
+constexpr double kCyclesWithoutProgress = 10;
+
+std::string taskLabel(const TaskKey& key) {
+  int rank = -1, ready = 0;
+  MPI_Initialized(&ready);
+  if (ready) MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return (rank >= 0 ? "rank " + std::to_string(rank) + ": " : std::string()) + "task " + std::to_string(key.index) +
+         " (cov index " + std::to_string(key.covIndex) + ", realization " + std::to_string(key.realization) + ")";
+}
+
+// Consolidation and re-stabilisation run as one slice of the farm: they poll the interrupt themselves,
+// and a consolidation slower than the plan reports its state, then stops (core/Consolidation.h).
+ConsolidationOptions interruptible(ConsolidationOptions o, const CampaignSpec& spec, const TaskKey& key) {
   o.stopRequested = interruptPending;
+  o.expectedSteps = static_cast<std::uint64_t>(consolidationStepsAt(spec.numerics));
+  o.onSlow = [label = taskLabel(key)](const std::string& what) { std::cerr << "sgf-mc: " << label << ": " << what << std::endl; };
   return o;
 }
 RestabiliseOptions interruptible(RestabiliseOptions o) {
@@ -118,7 +135,7 @@ void RealizationRun::prepareImported() {
     engine.prepare();
     const double e = engine.voidRatio(), pressure = engine.meanStress(), z = engine.coordinationNumber();
     try {
-      result_.consolidation = consolidate(engine, law, interruptible(consolidationOptions(spec_)));
+      result_.consolidation = consolidate(engine, law, interruptible(consolidationOptions(spec_), spec_, key_));
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::Physical) throw;
       throw Error(ErrorKind::Physical, std::string(e.what()) + "; or keep the packing as it is: consolidation.mode: as_is");
@@ -154,7 +171,7 @@ void RealizationRun::prepareSample() {
   const ContactParams law = contactParams(spec_);
   Engine engine(sample.cell(), engineSettings(spec_), law);
   for (std::size_t i = 0; i < sample.count; ++i) engine.addParticle(sample.position[i], sample.radius[i], i);
-  result_.consolidation = consolidate(engine, law, interruptible(consolidationOptions(spec_)));
+  result_.consolidation = consolidate(engine, law, interruptible(consolidationOptions(spec_), spec_, key_));
   result_.steps += result_.consolidation.steps;
   consolidated_.emplace(std::move(engine));
   result_.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -178,6 +195,13 @@ void RealizationRun::startTest() {
         1, static_cast<std::uint64_t>(1.0 / (record.frequency * engine_->timeStep() * spec_.outputs.historyPerCycle)));
   result_.tests.push_back(record);
   test_ = std::make_unique<CyclicTriaxialTest>(*engine_, o);
+  watchCycles();
+}
+
+void RealizationRun::watchCycles() {
+  cyclesSeen_ = test_->cyclesCompleted();
+  cycleMark_ = engine_->stepCount();
+  stepsPerCycle_ = 1 / (result_.tests.back().frequency * engine_->timeStep());
 }
 
 void RealizationRun::finishTest(const std::string& failure) {
@@ -190,6 +214,7 @@ void RealizationRun::finishTest(const std::string& failure) {
   result_.wallSeconds += record.result.wallSeconds;
   test_.reset();
   engine_.reset();
+  stepsPerCycle_ = 0;
   if (++testIndex_ >= spec_.test.csa.size()) {
     phase_ = Phase::Done;
     consolidated_.reset();
@@ -224,7 +249,20 @@ bool RealizationRun::advance(std::uint64_t maxSteps) {
     }
     const std::uint64_t before = engine_->stepCount();
     try {
-      if (test_->advance(budget)) finishTest("");
+      if (!stepsPerCycle_) watchCycles();  // a test resumed from a checkpoint
+      if (test_->advance(budget)) {
+        finishTest("");
+      } else if (test_->cyclesCompleted() != cyclesSeen_) {
+        cyclesSeen_ = test_->cyclesCompleted();
+        cycleMark_ = engine_->stepCount();
+      } else if (static_cast<double>(engine_->stepCount() - cycleMark_) > kCyclesWithoutProgress * stepsPerCycle_) {
+        std::ostringstream why;
+        why << "cyclic test made no progress: no cycle completed in " << engine_->stepCount() - cycleMark_
+            << " steps, " << kCyclesWithoutProgress << " times the plan's " << static_cast<std::uint64_t>(stepsPerCycle_)
+            << " per cycle (time step now " << engine_->timeStep() << " s): lower numerics.time_step_factor or the "
+            << "contact stiffness";
+        throw Error(ErrorKind::Numerical, why.str());
+      }
     } catch (const Error& e) {
       if (!recoverable(e)) throw;
       finishTest(e.what());

@@ -35,6 +35,7 @@ private:
   void prepareImported();
   void startTest();
   void finishTest(const std::string& failure);
+  void watchCycles();
 
   const CampaignSpec spec_;  // the campaign, with the task's parameter point set
   TaskKey key_;
@@ -44,6 +45,11 @@ private:
   std::optional<Engine> engine_;                 // the copy under test
   std::unique_ptr<CyclicTriaxialTest> test_;
   RealizationResult result_;
+  // The cyclic test's progress: cycles seen and the step count when the last one closed, against the
+  // plan's steps per cycle (not in checkpoints: after a resume the watch starts again).
+  std::size_t cyclesSeen_ = 0;
+  std::uint64_t cycleMark_ = 0;
+  double stepsPerCycle_ = 0;
 };
 
 /// The factory the farm uses for real campaigns.

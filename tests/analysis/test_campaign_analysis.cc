@@ -231,7 +231,7 @@ TEST(CampaignAnalysis, TablesRoundTripThroughTheStoreAndTheReportIsComplete) {
   {
     const StoreRunLock running(s.store);
     EXPECT_TRUE(storeHeldByRun(s.store));
-    EXPECT_THROW(StoreRunLock second(s.store), Error) << "one run per store";
+    EXPECT_THROW(StoreRunLock second(s.store, 0), Error) << "one run per store";
     const AnalysisWrite side = writeAnalysis(s.store, tables, "test");
     EXPECT_TRUE(side.sideFile);
     EXPECT_EQ(side.path, s.store + ".analysis.h5");

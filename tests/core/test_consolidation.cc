@@ -69,6 +69,32 @@ TEST(Consolidation, AStopRequestEndsItWithinAHundredSteps) {
   EXPECT_LE(e.stepCount(), 2 * r.window);
 }
 
+// A consolidation slower than the plan says so at 2, 4, 8 and 16 times the plan's steps, then stops
+// naming the state it reached and the settings to change, instead of running on silently.
+TEST(Consolidation, ASlowerThanPlannedOneReportsItsStateThenStopsWithAReason) {
+  ContactParams calibrated = test::law(true, 15);
+  Engine e = test::cloud(600, 0.3, Mat3::Identity(), calibrated, test::settings(), 11);
+  ConsolidationOptions o;
+  o.targetVoidRatio = 0.62;
+  o.expectedSteps = 200;
+  std::vector<std::string> lines;
+  o.onSlow = [&](const std::string& line) { lines.push_back(line); };
+  try {
+    consolidate(e, calibrated, o);
+    FAIL() << "a 200-step plan did not stop a consolidation that takes tens of thousands";
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::Numerical);
+    const std::string m = error.what();
+    EXPECT_NE(m.find("consolidation made no progress in 6400 steps (the plan expects 200; at friction "), std::string::npos) << m;
+    EXPECT_NE(m.find("lower numerics.time_step_factor"), std::string::npos) << m;
+  }
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_NE(lines[0].find("consolidation slower than planned: step 400, 2 times the plan's 200, at friction 30°, p = "),
+            std::string::npos)
+      << lines[0];
+  EXPECT_NE(lines[3].find("16 times the plan's 200"), std::string::npos) << lines[3];
+}
+
 TEST(Consolidation, TooDenseATargetFailsNamingE0AndTheEReached) {
   try {
     consolidated(1e5, 0.40);
