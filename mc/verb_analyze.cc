@@ -7,7 +7,6 @@
 #include <iostream>
 #include <memory>
 #include <set>
-#include <vector>
 
 #include "AnalysisReport.h"
 #include "AnalysisStore.h"
@@ -98,22 +97,18 @@ int analyze(const Options& o) {
 }
 
 // What a failing analyze made in its output folder is removed again: the folders it created (and
-// everything in them), else the files that were not there before. Files it overwrote stay overwritten.
+// everything in them), else the entries of the folder and of its plots/ that were not there before
+// (what analyze writes; nothing deeper is looked at). Files it overwrote stay overwritten.
 class OutputGuard {
  public:
-  explicit OutputGuard(const std::filesystem::path& dir) {
+  explicit OutputGuard(const std::filesystem::path& dir) : dir_(dir) {
     namespace fs = std::filesystem;
     std::error_code ec;
     for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
       created_ = p;
       if (p == p.parent_path()) break;
     }
-    if (created_.empty() && fs::is_directory(dir, ec)) {
-      dir_ = dir;
-      for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
-           it.increment(ec))
-        before_.insert(it->path());
-    }
+    if (created_.empty()) before_ = entries();
   }
   void failed() const {
     namespace fs = std::filesystem;
@@ -122,17 +117,21 @@ class OutputGuard {
       fs::remove_all(created_, ec);
       return;
     }
-    if (dir_.empty()) return;
-    std::vector<fs::path> added;
-    for (auto it = fs::recursive_directory_iterator(dir_, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
-      if (!before_.count(it->path())) added.push_back(it->path());
-    // Deepest first, so that a new folder is empty when its turn comes.
-    for (auto p = added.rbegin(); p != added.rend(); ++p) fs::remove_all(*p, ec);
+    for (const fs::path& p : entries())
+      if (!before_.count(p)) fs::remove_all(p, ec);
   }
 
  private:
-  std::filesystem::path created_, dir_;
+  std::set<std::filesystem::path> entries() const {
+    namespace fs = std::filesystem;
+    std::set<fs::path> out;
+    std::error_code ec;
+    for (const fs::path& d : {dir_ / "plots", dir_})
+      for (auto it = fs::directory_iterator(d, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+        out.insert(it->path());
+    return out;
+  }
+  std::filesystem::path dir_, created_;
   std::set<std::filesystem::path> before_;
 };
 

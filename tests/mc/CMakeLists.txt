@@ -36,11 +36,12 @@ foreach(n 2 3)
 endforeach()
 
 # The stop contract: signals, a killed mpirun, kills during a checkpoint's write and a resume, a full
-# disk, read-only stores, a failing analyze (sgf-mc-fake under mpiexec; about 40 s on 2 cores).
+# disk, read-only stores, a failing analyze (sgf-mc-fake under mpiexec, and one real consolidation;
+# label slow: about 4 min of test time on a loaded 2-core machine).
 add_executable(test_mc_stop test_stop.cc)
 target_link_libraries(test_mc_stop PRIVATE sgf_mc_fake GTest::gtest GTest::gtest_main)
 add_dependencies(test_mc_stop sgf-mc sgf-mc-fake)
-gtest_discover_tests(test_mc_stop PROPERTIES LABELS "mpi;slow" PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
+gtest_discover_tests(test_mc_stop PROPERTIES LABELS slow PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
                      DISCOVERY_TIMEOUT 30)
 
 # h5py reads a store (N_U and campaign_yaml).
