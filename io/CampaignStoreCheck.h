@@ -1,6 +1,6 @@
 #pragma once
 // Before a campaign touches its store: a path that already exists must be this campaign's own store
-// (DESIGN.md "Errors": bad input never creates or changes a store). Reads only; the store's writer
+// (bad input never creates or changes a store: exit code 2, README.md "The command line"). Reads only; the store's writer
 // comes with the farm.
 #include <string>
 

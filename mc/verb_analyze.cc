@@ -1,4 +1,4 @@
-// sgf-mc analyze STORE [--out DIR]: the analysis stage (issue 8). Reads a store (serially; also a
+// sgf-mc analyze STORE [--out DIR]: the analysis stage (analysis/README.md). Reads a store (serially; also a
 // partial one while a run writes it), prints the paper's tables, writes CSV tables, ensemble.csv, plots
 // and report.md into DIR, and the tables into the store's /analysis group (or a side file when the
 // store cannot be written). No MPI.
@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "AnalysisReport.h"
 #include "AnalysisStore.h"
@@ -101,6 +102,55 @@ int analyze(const Options& o) {
   return 0;
 }
 
+// What a failing analyze made in its output folder is removed again: the folders it created (and
+// everything in them), else the entries of the folder and of its plots/ that were not there before
+// (what analyze writes; nothing deeper is looked at). Files it overwrote stay overwritten.
+class OutputGuard {
+ public:
+  explicit OutputGuard(const std::filesystem::path& dir) : dir_(dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      created_ = p;
+      if (p == p.parent_path()) break;
+    }
+    if (created_.empty()) before_ = entries();
+  }
+  void failed() const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!created_.empty()) {
+      fs::remove_all(created_, ec);
+      return;
+    }
+    for (const fs::path& p : entries())
+      if (!before_.count(p)) fs::remove_all(p, ec);
+  }
+
+ private:
+  std::set<std::filesystem::path> entries() const {
+    namespace fs = std::filesystem;
+    std::set<fs::path> out;
+    std::error_code ec;
+    for (const fs::path& d : {dir_ / "plots", dir_})
+      for (auto it = fs::directory_iterator(d, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+        out.insert(it->path());
+    return out;
+  }
+  std::filesystem::path dir_, created_;
+  std::set<std::filesystem::path> before_;
+};
+
+int analyzeLeavingNothingOnFailure(const Options& o) {
+  const OutputGuard guard(o.out.empty() ? defaultOutput(o.store) : o.out);
+  try {
+    return analyze(o);
+  } catch (...) {
+    guard.failed();
+    throw;
+  }
+}
+
 }  // namespace
 
 Action addAnalyzeVerb(CLI::App& app) {
@@ -113,7 +163,7 @@ Action addAnalyzeVerb(CLI::App& app) {
   sub->add_flag("--idriss", o->idriss, "also fit the Idriss exponent t of δ = N^(−t) per test");
   sub->add_flag("--no-store", o->noStore, "leave the store untouched (no /analysis group, no side file)");
   sub->add_flag("--quiet", o->quiet, "print only where the report went");
-  return [o] { return analyze(*o); };
+  return [o] { return analyzeLeavingNothingOnFailure(*o); };
 }
 
 }  // namespace sgf::cli
