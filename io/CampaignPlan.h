@@ -20,7 +20,9 @@
 
 namespace sgf {
 
-inline constexpr double kParticleStepsPerCoreSecond = 7e6;  // 7.4e6 measured over a whole paper-fraction run
+// Per CPU-second, consolidation and I/O included: 8.5e6 measured over a whole paper-fraction run
+// (jobs/examples/paper-fraction-report/) on a machine shared with builds; 7.4e6 with the engine before.
+inline constexpr double kParticleStepsPerCoreSecond = 8.5e6;
 /// Typical cycles of a test at single-amplitude axial strain `csa` (0.002 = 0.2 %), before the cycle cap.
 inline double typicalCyclesAt(double csa) { return 1 + 6 * std::pow(0.002 / csa, 1.1); }
 inline constexpr double kConsolidationSteps = 7e4;  // per sample at c = 0.5: 51,000–80,000 measured at 3000 and 8000 particles

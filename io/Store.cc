@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <mpi.h>
 #include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <zlib.h>
@@ -677,9 +678,47 @@ StoreLayout storeLayout(const CampaignSpec& spec) {
 // ---------------------------------------------------------------------------------------------------
 // Creation
 
+namespace {
+std::string folderOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+}
+
+std::string megabytes(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, bytes < (1u << 20) ? "%.0f kB" : "%.1f MB",
+                bytes < (1u << 20) ? static_cast<double>(bytes) / 1024 : static_cast<double>(bytes) / (1 << 20));
+  return text;
+}
+
+// The store's bytes: every dataset is allocated and filled at creation, so the whole file is written
+// then. A file system without room for it is refused before HDF5 writes a byte, because HDF5 1.10
+// keeps a store whose first flush failed half-open and dereferences it at its shutdown (a segfault at
+// MPI_Finalize), and because a campaign is better refused than stopped by the disk hours later.
+std::uint64_t storeBytes(const StoreLayout& layout) {
+  std::uint64_t bytes = 1 << 20;  // superblock, object headers, attributes: well under this
+  for (const Def& d : schema()) {
+    std::uint64_t n = H5Tget_size(fileType(d.kind).get());
+    for (hsize_t e : dims(d.dim, layout)) n *= e;
+    bytes += n;
+  }
+  return bytes;
+}
+
+void requireRoomFor(const std::string& path, const StoreLayout& layout) {
+  struct statvfs v {};
+  if (::statvfs(folderOf(path).c_str(), &v) != 0) return;  // unknown: HDF5's own errors then
+  const std::uint64_t need = storeBytes(layout), free = static_cast<std::uint64_t>(v.f_bavail) * v.f_frsize;
+  if (free < need)
+    throw Error(ErrorKind::Runtime, "cannot create the store " + path + ": it needs " + megabytes(need) +
+                                        " and its file system has " + megabytes(free) + " free (No space left on device)");
+}
+}  // namespace
+
 void createStore(const std::string& path, const StoreCreateInfo& info) {
   const StoreLayout& L = info.layout;
   if (info.rows.size() != L.tasks) throw Error(ErrorKind::Runtime, "store: plan rows do not match the layout");
+  requireRoomFor(path, L);
   const std::string temp = path + ".creating";
   const h5::Quiet quiet;
   try {

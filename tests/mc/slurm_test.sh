@@ -180,7 +180,8 @@ mpirun -n 2 --oversubscribe --mca mpi_yield_when_idle 1 "$fake" fake.yaml --outp
        --fake-step-us 50 > plain.out 2>&1 || fail "the uninterrupted reference run failed: $(tail -n 3 plain.out)"
 HDF5_USE_FILE_LOCKING=FALSE /usr/bin/python3 - plain.h5 limit.h5 <<'PY' || fail "the requeued job's store differs from an uninterrupted run's"
 import sys, h5py, numpy as np
-timing = {"tasks/wall_seconds", "tests/wall_seconds", "run/ranks"}
+# The checksums cover the wall times too, so they differ where the wall times do.
+timing = {"tasks/wall_seconds", "tests/wall_seconds", "run/ranks", "tasks/checksum"}
 def datasets(path):
     out = {}
     def visit(name, obj):

@@ -26,7 +26,7 @@ using test::fs::exists;
 
 const std::string kEnv = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1";
 // Tasks of about 0.2 s each, so that a signal lands mid-run.
-const std::string kArgs = "fake.yaml --output fake.h5 --fake-steps 4000 --slice-steps 100 --fake-step-us 50 --cost-spread";
+const std::string kArgs = "fake.yaml --output fake.h5 --fake-steps 10000 --slice-steps 100 --fake-step-us 50 --cost-spread";
 const std::string kLauncher = std::string(SGF_MPIEXEC) + " -n 2 --oversubscribe --mca mpi_yield_when_idle 1";
 
 const std::string& reference() {
@@ -310,6 +310,30 @@ TEST(Stop, AFullTmpfsFailsCleanlyAndTheResumeEndsInTheUninterruptedStore) {
   disk.expectTheFailureLine(full.err, "No space left on device");
   ASSERT_EQ(::mount("tmpfs", mount.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0);
   disk.expectAResumeWithRoomEndsInTheUninterruptedStore(mount);
+}
+
+// A disk too full for the new store itself: one line with the system's reason, exit 1, and no store,
+// no half-built file and no crash (HDF5 1.10 segfaulted at MPI_Finalize on a store it failed to flush).
+TEST(Stop, ADiskTooFullForTheNewStoreFailsWithOneLineAndLeavesNoStore) {
+  test::TempDir dir;
+  const std::string mount = dir.file("disk");
+  test::fs::create_directories(mount);
+  if (::geteuid() != 0 || ::mount("tmpfs", mount.c_str(), "tmpfs", 0, "size=16k") != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (root only)";
+  }
+  struct Unmount {
+    std::string at;
+    ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
+  } unmount{mount};
+  std::ofstream(test::fs::path(mount) / "fake.yaml") << test::fakeCampaign();
+  const test::RunResult full =
+      test::runCaptured(mount, "env " + kEnv + " " + test::quote(SGF_FAKE_BINARY) + " " + kArgs);
+  EXPECT_EQ(full.code, 1) << full.err;
+  EXPECT_NE(full.err.find("cannot create the store"), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("No space left on device"), std::string::npos) << full.err;
+  EXPECT_EQ(full.err.find("Segmentation"), std::string::npos) << full.err;
+  EXPECT_FALSE(test::fs::exists(test::fs::path(mount) / "fake.h5"));
+  EXPECT_FALSE(test::fs::exists(test::fs::path(mount) / "fake.h5.creating"));
 }
 
 // The limit is set on the running process once MPI is up (MPI_Init itself creates files larger
