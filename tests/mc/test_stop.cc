@@ -289,17 +289,24 @@ struct FullDisk {
   }
 };
 
+// A tmpfs of `size` at `at` for one test (root only), unmounted at its end.
+struct Tmpfs {
+  std::string at;
+  bool mounted = false;
+  Tmpfs(std::string where, const std::string& size) : at(std::move(where)) {
+    test::fs::create_directories(at);
+    mounted = ::geteuid() == 0 && ::mount("tmpfs", at.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
+  }
+  ~Tmpfs() {
+    if (mounted) ::umount2(at.c_str(), MNT_DETACH);
+  }
+};
+
 TEST(Stop, AFullTmpfsFailsCleanlyAndTheResumeEndsInTheUninterruptedStore) {
   FullDisk disk;
-  const std::string mount = disk.dir.file("disk");
-  test::fs::create_directories(mount);
-  if (::geteuid() != 0 || ::mount("tmpfs", mount.c_str(), "tmpfs", 0, "size=16m") != 0) {
-    GTEST_SKIP() << "cannot mount a tmpfs here (root only); the file-size limit test stands in";
-  }
-  struct Unmount {
-    std::string at;
-    ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
-  } unmount{mount};
+  const Tmpfs tmpfs(disk.dir.file("disk"), "16m");
+  if (!tmpfs.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (root only); the file-size limit test stands in";
+  const std::string& mount = tmpfs.at;
   disk.prepare(mount);
   struct statvfs v {};
   ASSERT_EQ(::statvfs(mount.c_str(), &v), 0);
@@ -316,15 +323,9 @@ TEST(Stop, AFullTmpfsFailsCleanlyAndTheResumeEndsInTheUninterruptedStore) {
 // no half-built file and no crash (HDF5 1.10 segfaulted at MPI_Finalize on a store it failed to flush).
 TEST(Stop, ADiskTooFullForTheNewStoreFailsWithOneLineAndLeavesNoStore) {
   test::TempDir dir;
-  const std::string mount = dir.file("disk");
-  test::fs::create_directories(mount);
-  if (::geteuid() != 0 || ::mount("tmpfs", mount.c_str(), "tmpfs", 0, "size=16k") != 0) {
-    GTEST_SKIP() << "cannot mount a tmpfs here (root only)";
-  }
-  struct Unmount {
-    std::string at;
-    ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
-  } unmount{mount};
+  const Tmpfs tmpfs(dir.file("disk"), "16k");
+  if (!tmpfs.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (root only)";
+  const std::string& mount = tmpfs.at;
   std::ofstream(test::fs::path(mount) / "fake.yaml") << test::fakeCampaign();
   const test::RunResult full =
       test::runCaptured(mount, "env " + kEnv + " " + test::quote(SGF_FAKE_BINARY) + " " + kArgs);
