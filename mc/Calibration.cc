@@ -121,6 +121,16 @@ void writeReport(const CampaignSpec& spec, const CalibrationResult& r) {
   std::string stem = store.filename().string();
   if (stem.ends_with(".h5")) stem.resize(stem.size() - 3);
   const fs::path dir = store.parent_path() / (stem + "-calibration");
+  // The report follows from the store alone: one written after the store's last change is current,
+  // so a finished calibration reruns as a no-op, in a read-only folder too.
+  std::error_code ec;
+  const auto storeTime = fs::last_write_time(store, ec);
+  const fs::path existing = dir / "report.md";
+  if (!ec && fs::exists(existing, ec) && fs::last_write_time(existing, ec) >= storeTime && !ec) {
+    std::cout << std::ifstream(existing).rdbuf() << "\nreport: " << existing.string()
+              << " (current: written after the store's last change)\n";
+    return;
+  }
   fs::create_directories(dir / "plots");
   const auto& params = spec.calibrate.parameters;
   const auto& targets = spec.calibrate.targets;

@@ -114,6 +114,22 @@ std::string bestLine(const std::string& historyCsv) {
   return best;
 }
 
+// A finished calibration rerun is a no-op: its report, written after the store's last change, is
+// current and is printed, not rewritten (so a finished calibration reruns in a read-only folder too).
+TEST(Points, AFinishedCalibrationRerunLeavesItsReportAsItIs) {
+  test::TempDir dir;
+  dir.write("c.yaml", calibrationText(8, "gauss_newton"));
+  ASSERT_EQ(test::runFake(dir.path(), 2, "c.yaml --fake-steps 20").code, 0);
+  const std::string report = dir.file("c-calibration/report.md");
+  const auto written = test::fs::last_write_time(report);
+  const std::string text = test::readText(report);
+  const test::RunResult again = test::runFake(dir.path(), 2, "c.yaml --fake-steps 20");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(test::fs::last_write_time(report), written);
+  EXPECT_EQ(test::readText(report), text);
+  EXPECT_NE(again.out.find("(current: written after the store's last change)"), std::string::npos) << again.out;
+}
+
 TEST(Points, CalibrationFindsTheModelsParametersAndResumesByReplay) {
   test::TempDir dir;
   dir.write("c.yaml", calibrationText(45));
