@@ -320,10 +320,12 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
   try {
     result = optimise(evaluate, cache, observe);
   } catch (const Interrupted&) {
-    broadcastStop();
+    // The line before the stop: a worker that exits 3 first makes mpirun abort this rank, and the
+    // line would be lost.
     int ranks = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
     std::cerr << "sgf-mc: " << interruptedLine(ranks, "(store " + spec.storePath + ")") << std::endl;
+    broadcastStop();
     return Error::kInterruptedExitCode;
   } catch (...) {
     broadcastStop();

@@ -745,6 +745,9 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
       std::cerr << ")" << std::endl;
     }
   }
+  // No rank leaves before rank 0 has printed: mpirun aborts the others when one exits with 3, and the
+  // interrupted line would be lost with rank 0.
+  if (s.interrupted) MPI_Barrier(MPI_COMM_WORLD);
   return s.interrupted ? Error::kInterruptedExitCode : 0;
 }
 
