@@ -159,10 +159,14 @@ TEST(Farm, AnUnwritableStorePathFailsClearlyWithoutAStore) {
 
 TEST(Farm, InterruptCheckpointsExitsCleanlyAndResumes) {
   FakeRun run;
-  // Rank 0's second task raises SIGUSR1 (what the job scripts' time-limit handler forwards).
+  // A rank's second task raises SIGUSR1 (what the job scripts' time-limit handler forwards). Which rank
+  // gets there first depends on the load: rank 0 names the signal if it was its own, else "a signal to
+  // another rank".
   const test::RunResult r = run.go(2, "SGF_TEST_INTERRUPT_AFTER_TASKS=2", "--fake-steps 3000");
   ASSERT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("interrupted by SIGUSR1, resume with `"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.err.find("interrupted by SIGUSR1, resume with `") != std::string::npos ||
+              r.err.find("interrupted by a signal to another rank, resume with `") != std::string::npos)
+      << r.err;
   EXPECT_GT(test::countOf(StoreReader(run.store()).statuses(), TaskStatus::Pending), 0u);
   const test::RunResult resumed = test::runFake(run.dir.path(), 2,
       "fake.yaml --output fake.h5 --fake-steps 3000 --slice-steps 100 --fake-step-us 20 --cost-spread");

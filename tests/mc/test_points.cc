@@ -268,7 +268,10 @@ TEST(Points, AnInterruptedCalibrationResumesToTheUninterruptedStoreAndHistory) {
   const test::RunResult r =
       test::runFake(stopped.path(), 2, "c.yaml --fake-steps 200 --slice-steps 50", "SGF_TEST_INTERRUPT_AFTER_TASKS=3");
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("interrupted by SIGUSR1, resume with `"), std::string::npos) << r.err;
+  // Each rank raises SIGUSR1 after its third task; rank 0 names it if its own came first.
+  EXPECT_TRUE(r.err.find("interrupted by SIGUSR1, resume with `") != std::string::npos ||
+              r.err.find("interrupted by a signal to another rank, resume with `") != std::string::npos)
+      << r.err;
   const test::RunResult resumed = test::runFake(stopped.path(), 2, "c.yaml --fake-steps 200 --slice-steps 50");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(test::readText(stopped.file("c-calibration/history.csv")), test::readText(plain.file("c-calibration/history.csv")));
