@@ -21,7 +21,7 @@ namespace sgf {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// The elementwise loops (the batched law, the damped velocity update) compiled twice, for AVX2 (four
+// The elementwise loops (the batched law, the velocity and position updates) compiled twice, for AVX2 (four
 // doubles per instruction) and for the x86-64 baseline (two), picked at load time by the CPU. Both are
 // the same IEEE operations lane by lane, so the choice changes the speed and never a bit of the result.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -30,7 +30,7 @@ constexpr double kPi = 3.14159265358979323846;
 #define SGF_BATCH_CLONES
 #endif
 
-// Arrays of Vec3 read as x, y, z interleaved doubles (the batched law and the velocity update do).
+// Arrays of Vec3 read as x, y, z interleaved doubles, as the loops below and the batched law read them.
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 double* flat(std::vector<Vec3>& a, std::size_t i) { return reinterpret_cast<double*>(a.data() + i); }
 
@@ -69,15 +69,16 @@ SGF_BATCH_CLONES void advanceDiagonal(double* __restrict s, double* __restrict x
   const double h0 = h[0], h1 = h[1], h2 = h[2], g0 = hInv[0], g1 = hInv[1], g2 = hInv[2];
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = 3 * i;
-    const double s0x = s[k] + g0 * (v[k] * dt), s0y = s[k + 1] + g1 * (v[k + 1] * dt),
-                 s0z = s[k + 2] + g2 * (v[k + 2] * dt);
-    s[k] = s0x;
-    s[k + 1] = s0y;
-    s[k + 2] = s0z;
-    x[k] = h0 * s0x;
-    x[k + 1] = h1 * s0y;
-    x[k + 2] = h2 * s0z;
-    const double dx = h0 * (s0x - s0[k]), dy = h1 * (s0y - s0[k + 1]), dz = h2 * (s0z - s0[k + 2]);
+    const double sx = s[k] + g0 * (v[k] * dt), sy = s[k + 1] + g1 * (v[k + 1] * dt),
+                 sz = s[k + 2] + g2 * (v[k + 2] * dt);
+    s[k] = sx;
+    s[k + 1] = sy;
+    s[k + 2] = sz;
+    x[k] = h0 * sx;
+    x[k + 1] = h1 * sy;
+    x[k + 2] = h2 * sz;
+    // Displacement since the list was built, in the current cell (the Verlet criterion).
+    const double dx = h0 * (sx - s0[k]), dy = h1 * (sy - s0[k + 1]), dz = h2 * (sz - s0[k + 2]);
     disp2[i] = (dx * dx + dy * dy) + dz * dz;
   }
 }
