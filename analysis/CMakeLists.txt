@@ -12,6 +12,7 @@ add_library(sgf_analysis STATIC
   MorrisAnalysis.cc
   SimplexCalibration.cc
   GaussNewtonCalibration.cc
+  CalibrationReport.cc
 )
 # `sgf-mc analyze`: a store reduced to tables, fatigue-line ensembles and the report.
 target_sources(sgf_analysis PRIVATE CampaignAnalysis.cc AnalysisReport.cc MorrisCampaign.cc ConvergenceStudy.cc StoppingRule.cc)

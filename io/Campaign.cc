@@ -33,18 +33,14 @@ namespace {
 const Range kStiffnessRange = Range::closed(1e5, 1e12, "1/m");
 const Range kTimeStepFactorRange = Range{0, 0.85, true, false, ""};
 
-// Every key of schema 1, section by section: the readers below refuse anything else, and a key typed
-// in the wrong section is suggested where it belongs. io/campaign-reference.md documents each one.
-const yaml::KeyIndex kSchema = {
+// Every key of schema 1, section by section, but for the campaign types' own sections (their rows in
+// kTypeRows add them after "campaign"): the readers below refuse anything else, and a key typed in the
+// wrong section is suggested where it belongs. io/campaign-reference.md documents each one.
+const yaml::KeyIndex kCommonSchema = {
     {"",
      {"schema", "campaign", "material", "sample", "contact", "consolidation", "test", "numerics", "outputs",
-      "checkpoint", "morris", "calibrate", "convergence"}},
+      "checkpoint"}},
     {"campaign", {"name", "type", "seed", "output"}},
-    {"morris", {"parameters", "trajectories", "levels", "selection", "candidates", "seeds"}},
-    {"calibrate",
-     {"parameters", "targets", "seeds", "max_evaluations", "size_tolerance", "initial_step", "censored", "method",
-      "trust_radius"}},
-    {"convergence", {"settings", "seeds"}},
     {"material", {"file", "name", "psd", "specific_gravity", "e_max", "e_min"}},
     {"sample",
      {"cov", "realizations", "particles", "cell_policy", "cell_size_mm", "drawing", "d_fines_mm",
@@ -67,8 +63,10 @@ const yaml::KeyIndex kSchema = {
     {"checkpoint", {"interval_s"}},
 };
 
+const yaml::KeyIndex& schema();
+
 const std::vector<std::string>& keysOf(const std::string& section) {
-  for (const auto& [name, keys] : kSchema)
+  for (const auto& [name, keys] : schema())
     if (name == section) return keys;
   throw Error(ErrorKind::Runtime, "campaign schema: no section " + section);
 }
@@ -230,9 +228,11 @@ void readCampaignSection(const MapReader& root, const LoadOptions& options, Camp
 
   // The type was read first (readDesign); here it is only checked for what a typo looks like.
   const std::string type = m.string("type", "sweep");
-  if (type != "sweep" && type != "morris" && type != "calibrate" && type != "convergence") {
-    const auto near = yaml::nearest(type, {"sweep", "morris", "calibrate", "convergence"});
-    m.failAt("type", yaml::quoted(type) + " is not a campaign type", "sweep, morris, calibrate or convergence",
+  if (!campaignTypeNamed(type)) {
+    std::vector<std::string> names;
+    for (const CampaignTypeInfo& t : campaignTypes()) names.push_back(t.name);
+    const auto near = yaml::nearest(type, names);
+    m.failAt("type", yaml::quoted(type) + " is not a campaign type", yaml::joinChoices(names),
              near ? "did you mean '" + *near + "'?" : "");
   }
   spec.seed = m.unsignedInteger("seed", 1);
@@ -758,41 +758,37 @@ void readConvergence(const MapReader& root, CampaignSpec& spec) {
     }
 }
 
-// Morris and calibrate campaigns vary parameter points on the samples of one COV level.
-void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
-  const MapReader c = root.section("campaign", keysOf("campaign"));
-  const std::string type = c.string("type", "sweep");
-  spec.type = type == "morris"        ? CampaignType::Morris
-              : type == "calibrate"   ? CampaignType::Calibrate
-              : type == "convergence" ? CampaignType::Convergence
-                                      : CampaignType::Sweep;
-  for (const char* other : {"morris", "calibrate", "convergence"})
-    if (root.has(other) && type != other)
-      root.failAt(other, "is a section of campaign.type " + std::string(other) + ", and this campaign is a " + type,
-                  "campaign.type: " + std::string(other) + ", or no " + other + " section");
-  if (spec.type == CampaignType::Sweep) return;
+// Morris, calibrate and convergence campaigns vary parameter points on the samples of one COV level.
+void requireOneCovLevel(const MapReader& root, const CampaignSpec& spec) {
   if (spec.sample.cov.size() != 1)
     root.section("sample", keysOf("sample"))
-        .failAt("cov", "has " + std::to_string(spec.sample.cov.size()) + " levels", "one COV level: a " + type +
-                                                                                       " campaign varies parameters on the samples of one level");
-  if (spec.type == CampaignType::Convergence) {
-    readConvergence(root, spec);
-    return;
-  }
-  if (spec.type == CampaignType::Morris) {
-    const MapReader m = root.section("morris", keysOf("morris"));
-    MorrisSpec& d = spec.morris;
-    d.parameters = readPointParameters(m, spec, false);
-    d.trajectories = m.integer("trajectories", 50, 2, 100'000);
-    d.levels = m.integer("levels", 6, 2, 100);
-    if (d.levels % 2 != 0) m.failAt("levels", std::to_string(d.levels) + " is odd", "an even number of levels (x + Δ stays on the grid)");
-    d.campolongo = m.choice("selection", 0, {"random", "campolongo"}) == 1;
-    d.candidates = m.integer("candidates", 0, 0, 100'000);
-    if (d.campolongo && d.candidates != 0 && d.candidates < d.trajectories)
-      m.failAt("candidates", std::to_string(d.candidates) + " is below trajectories", "0 (10 x trajectories) or >= trajectories");
-    d.seeds = m.integer("seeds", 1, 1, 1000);
-    return;
-  }
+        .failAt("cov", "has " + std::to_string(spec.sample.cov.size()) + " levels",
+                "one COV level: a " + std::string(toString(spec.type)) +
+                    " campaign varies parameters on the samples of one level");
+}
+
+void readMorris(const MapReader& root, CampaignSpec& spec, bool) {
+  requireOneCovLevel(root, spec);
+  const MapReader m = root.section("morris", keysOf("morris"));
+  MorrisSpec& d = spec.morris;
+  d.parameters = readPointParameters(m, spec, false);
+  d.trajectories = m.integer("trajectories", 50, 2, 100'000);
+  d.levels = m.integer("levels", 6, 2, 100);
+  if (d.levels % 2 != 0) m.failAt("levels", std::to_string(d.levels) + " is odd", "an even number of levels (x + Δ stays on the grid)");
+  d.campolongo = m.choice("selection", 0, {"random", "campolongo"}) == 1;
+  d.candidates = m.integer("candidates", 0, 0, 100'000);
+  if (d.campolongo && d.candidates != 0 && d.candidates < d.trajectories)
+    m.failAt("candidates", std::to_string(d.candidates) + " is below trajectories", "0 (10 x trajectories) or >= trajectories");
+  d.seeds = m.integer("seeds", 1, 1, 1000);
+}
+
+void readConvergenceSection(const MapReader& root, CampaignSpec& spec, bool) {
+  requireOneCovLevel(root, spec);
+  readConvergence(root, spec);
+}
+
+void readCalibrate(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
+  requireOneCovLevel(root, spec);
   const MapReader m = root.section("calibrate", keysOf("calibrate"));
   CalibrateSpec& d = spec.calibrate;
   d.parameters = readPointParameters(m, spec, true);
@@ -838,6 +834,74 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
   d.trustRadius = m.number("trust_radius", 0.15, Range{0, 1, true, true, ""});
 }
 
+// ---- campaign types ------------------------------------------------------------------------------------
+
+const std::vector<PointParameter> kNoParameters;
+
+// One row per type, in CampaignType order. A new type is a row here (its section's keys, its reader,
+// its counts, its `check` line) and a row in mc/CampaignTypes.cc (its tasks, run and analysis).
+struct TypeRow {
+  CampaignTypeInfo info;
+  std::vector<std::string> keys;  // of its own section
+};
+
+const std::vector<TypeRow>& typeRows() {
+  static const std::vector<TypeRow> rows = {
+      {{CampaignType::Sweep, "sweep", "", nullptr, [](const CampaignSpec&) -> const std::vector<PointParameter>& { return kNoParameters; },
+        [](const CampaignSpec&) -> std::size_t { return 0; }, [](const CampaignSpec&) -> std::size_t { return 0; },
+        sweepSamplesLine},
+       {}},
+      {{CampaignType::Morris, "morris", "morris", readMorris,
+        [](const CampaignSpec& s) -> const std::vector<PointParameter>& { return s.morris.parameters; },
+        [](const CampaignSpec& s) {
+          return static_cast<std::size_t>(s.morris.trajectories) * (s.morris.parameters.size() + 1);
+        },
+        [](const CampaignSpec& s) { return static_cast<std::size_t>(s.morris.seeds); }, morrisSamplesLine},
+       {"parameters", "trajectories", "levels", "selection", "candidates", "seeds"}},
+      {{CampaignType::Calibrate, "calibrate", "calibrate", readCalibrate,
+        [](const CampaignSpec& s) -> const std::vector<PointParameter>& { return s.calibrate.parameters; },
+        [](const CampaignSpec& s) { return static_cast<std::size_t>(s.calibrate.maxEvaluations); },
+        [](const CampaignSpec& s) { return static_cast<std::size_t>(s.calibrate.seeds); }, calibrateSamplesLine},
+       {"parameters", "targets", "seeds", "max_evaluations", "size_tolerance", "initial_step", "censored", "method",
+        "trust_radius"}},
+      {{CampaignType::Convergence, "convergence", "convergence", readConvergenceSection,
+        [](const CampaignSpec& s) -> const std::vector<PointParameter>& { return s.convergence.parameters; },
+        [](const CampaignSpec& s) { return s.convergence.points.size(); },
+        [](const CampaignSpec& s) { return static_cast<std::size_t>(s.convergence.seeds); }, convergenceSamplesLine},
+       {"settings", "seeds"}},
+  };
+  return rows;
+}
+
+const yaml::KeyIndex& schema() {
+  static const yaml::KeyIndex index = [] {
+    yaml::KeyIndex k = kCommonSchema;
+    auto at = std::find_if(k.begin(), k.end(), [](const auto& e) { return e.first == "campaign"; }) + 1;
+    for (const TypeRow& r : typeRows()) {
+      if (!*r.info.section) continue;
+      k.front().second.push_back(r.info.section);
+      at = k.insert(at, {r.info.section, r.keys}) + 1;
+    }
+    return k;
+  }();
+  return index;
+}
+
+// The type decides which sections a campaign may have; its own is read last, on the rest.
+void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
+  const MapReader c = root.section("campaign", keysOf("campaign"));
+  const CampaignTypeInfo* type = campaignTypeNamed(c.string("type", "sweep"));
+  spec.type = type ? type->type : CampaignType::Sweep;  // a typo is refused with the campaign section
+  const char* name = toString(spec.type);
+  for (const TypeRow& r : typeRows()) {
+    const std::string other = r.info.section;
+    if (!other.empty() && root.has(other) && r.info.type != spec.type)
+      root.failAt(other, "is a section of campaign.type " + other + ", and this campaign is a " + name,
+                  "campaign.type: " + other + ", or no " + other + " section");
+  }
+  if (const auto read = campaignTypeInfo(spec.type).read) read(root, spec, testGaveCsa);
+}
+
 // What the keys imply, refused here so that check, triaxial and a run refuse the same files before any DEM
 // step: a fixed cell must hold a sample the generator can make, and the loading must give a finite time
 // step and frequency. Each refusal names the key that decides it.
@@ -879,7 +943,7 @@ CampaignSpec buildSpec(const Document& doc, const LoadOptions& options) {
   const std::vector<std::string> sections(keysOf("").begin() + 1, keysOf("").end());
   const std::string top = "a map with 'schema: 1' and the sections " + yaml::joinChoices(sections, " and ");
   if (doc.root.isNull()) yaml::fail(doc, doc.root.mark, "", "the campaign file is empty", top);
-  const MapReader root(doc, &doc.root, "", keysOf(""), doc.root.mark, &kSchema);
+  const MapReader root(doc, &doc.root, "", keysOf(""), doc.root.mark, &schema());
 
   CampaignSpec spec;
   spec.sourcePath = doc.path;
@@ -1045,7 +1109,7 @@ std::string representativenessWarning(double particles) {
   return buf;
 }
 
-std::vector<std::string> campaignKeyPaths() { return yaml::keyPaths(kSchema); }
+std::vector<std::string> campaignKeyPaths() { return yaml::keyPaths(schema()); }
 
 std::vector<std::string> builtinMaterialDirs() {
   // The source tree first (a build finds the project's own copy), then beside the binary (an install).
@@ -1056,15 +1120,33 @@ std::vector<std::string> builtinMaterialDirs() {
   return dirs;
 }
 
-const char* toString(CampaignType t) {
-  switch (t) {
-    case CampaignType::Sweep: return "sweep";
-    case CampaignType::Morris: return "morris";
-    case CampaignType::Calibrate: return "calibrate";
-    case CampaignType::Convergence: return "convergence";
-  }
-  return "sweep";
+const char* toString(CampaignType t) { return campaignTypeInfo(t).name; }
+
+const std::vector<CampaignTypeInfo>& campaignTypes() {
+  static const std::vector<CampaignTypeInfo> types = [] {
+    std::vector<CampaignTypeInfo> t;
+    for (const TypeRow& r : typeRows()) t.push_back(r.info);
+    return t;
+  }();
+  return types;
 }
+
+const CampaignTypeInfo& campaignTypeInfo(CampaignType t) {
+  const auto i = static_cast<std::size_t>(t);
+  if (i >= campaignTypes().size() || campaignTypes()[i].type != t)
+    throw Error(ErrorKind::Runtime, "campaign type " + std::to_string(i) + " has no row");
+  return campaignTypes()[i];
+}
+
+const CampaignTypeInfo* campaignTypeNamed(const std::string& name) {
+  for (const CampaignTypeInfo& t : campaignTypes())
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
+const std::vector<PointParameter>& CampaignSpec::pointParameters() const { return campaignTypeInfo(type).parameters(*this); }
+std::size_t CampaignSpec::points() const { return campaignTypeInfo(type).points(*this); }
+std::size_t CampaignSpec::seedsPerPoint() const { return campaignTypeInfo(type).seedsPerPoint(*this); }
 
 CampaignSpec withPoint(const CampaignSpec& spec, const std::vector<double>& values) {
   CampaignSpec s = spec;

@@ -264,32 +264,13 @@ struct CampaignSpec {
   ConvergenceSpec convergence;
 
   /// The parameters the campaign's points set (empty for a sweep).
-  const std::vector<PointParameter>& pointParameters() const {
-    static const std::vector<PointParameter> none;
-    switch (type) {
-      case CampaignType::Morris: return morris.parameters;
-      case CampaignType::Calibrate: return calibrate.parameters;
-      case CampaignType::Convergence: return convergence.parameters;
-      case CampaignType::Sweep: break;
-    }
-    return none;
-  }
+  const std::vector<PointParameter>& pointParameters() const;
   /// Points of the plan: Morris r·(p + 1), calibrate its budget, convergence its settings, 0 for a sweep.
-  std::size_t points() const {
-    if (type == CampaignType::Morris)
-      return static_cast<std::size_t>(morris.trajectories) * (morris.parameters.size() + 1);
-    if (type == CampaignType::Calibrate) return static_cast<std::size_t>(calibrate.maxEvaluations);
-    if (type == CampaignType::Convergence) return convergence.points.size();
-    return 0;
-  }
-  std::size_t seedsPerPoint() const {
-    return static_cast<std::size_t>(type == CampaignType::Morris        ? morris.seeds
-                                    : type == CampaignType::Convergence ? convergence.seeds
-                                                                        : calibrate.seeds);
-  }
+  std::size_t points() const;
+  std::size_t seedsPerPoint() const;
   /// Tasks (= samples): the COV levels' realizations, or points × seeds.
   std::size_t samples() const {
-    if (type != CampaignType::Sweep) return points() * seedsPerPoint();
+    if (points() > 0) return points() * seedsPerPoint();
     std::size_t n = 0;
     for (std::size_t c = 0; c < sample.cov.size(); ++c) n += static_cast<std::size_t>(sample.realizationsOf(c));
     return n;
@@ -356,6 +337,32 @@ std::vector<std::string> builtinMaterialDirs();
 const char* yamlName(CellPolicy p);
 const char* yamlName(SizeBasis b);
 const char* toString(CampaignType t);
+
+struct CampaignPlan;
+namespace yaml {
+class MapReader;
+}
+
+/// A campaign type as the campaign file and `check` know it: one row per type in io/Campaign.cc. What a
+/// type does once read (its task list, its run, its analysis and report) is its row in
+/// mc/CampaignTypes.cc, one level up: those name the farm and the analysis, which io may not.
+struct CampaignTypeInfo {
+  CampaignType type;
+  const char* name;     // campaign.type, and the store's campaign_type attribute
+  const char* section;  // its own top-level section ("" for a sweep)
+  // Reads that section once every other section is read (nullptr: none). `testGaveCsa`: the test
+  // section listed csa_percent (a calibration takes its CSAs from its targets instead).
+  void (*read)(const yaml::MapReader& root, CampaignSpec& spec, bool testGaveCsa);
+  // The parameters its points set and how many points × seeds it plans (a sweep: none, 0 and 0).
+  const std::vector<PointParameter>& (*parameters)(const CampaignSpec& spec);
+  std::size_t (*points)(const CampaignSpec& spec);
+  std::size_t (*seedsPerPoint)(const CampaignSpec& spec);
+  // `check`'s line counting its samples (io/CampaignPlan.cc).
+  std::string (*samplesLine)(const CampaignSpec& spec, const CampaignPlan& plan);
+};
+const std::vector<CampaignTypeInfo>& campaignTypes();  // in CampaignType order
+const CampaignTypeInfo& campaignTypeInfo(CampaignType t);
+const CampaignTypeInfo* campaignTypeNamed(const std::string& name);  // nullptr when no type has it
 const char* toString(TimeScaling t);
 const char* toString(NuCriterion c);
 const char* toString(InertialAction a);

@@ -174,6 +174,51 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
   return plan;
 }
 
+// ---- `check`'s samples line, one per campaign type (their rows in io/Campaign.cc) ---------------------
+
+std::string sweepSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+  std::vector<std::string> covs;
+  for (const CovLevel& level : spec.sample.cov) covs.push_back(covText(level));
+  std::ostringstream o;
+  if (spec.sample.realizationsPerLevel.empty()) {
+    o << plural(plan.covLevels, "COV level") << " (" << yaml::joinChoices(covs, ", ") << ") x "
+      << plural(plan.realizations, "realization") << " = " << plural(plan.samples, "sample");
+  } else {
+    std::vector<std::string> counts;
+    for (std::int64_t n : spec.sample.realizationsPerLevel) counts.push_back(std::to_string(n));
+    o << plural(plan.covLevels, "COV level") << " (" << yaml::joinChoices(covs, ", ") << ") with "
+      << yaml::joinChoices(counts, " and ") << " realizations = " << plural(plan.samples, "sample");
+  }
+  return o.str();
+}
+
+std::string morrisSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+  std::ostringstream o;
+  o << spec.points() << " Morris points (" << spec.morris.trajectories << " trajectories x "
+    << spec.morris.parameters.size() + 1 << ", " << spec.morris.levels << " levels) x "
+    << plural(spec.seedsPerPoint(), "seed") << " (the same samples at every point) = " << plural(plan.samples, "sample");
+  return o.str();
+}
+
+std::string calibrateSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+  std::ostringstream o;
+  o << "a budget of " << spec.points()
+    << (spec.calibrate.method == CalibrationMethod::Simplex ? " Nelder-Mead" : " Gauss-Newton") << " evaluations x "
+    << plural(spec.seedsPerPoint(), "seed") << " (the same samples at every point) = at most "
+    << plural(plan.samples, "sample");
+  return o.str();
+}
+
+std::string convergenceSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+  std::vector<std::string> ladders;
+  for (const ConvergenceLadder& l : spec.convergence.ladders)
+    ladders.push_back(l.name + " (" + std::to_string(l.values.size()) + ")");
+  std::ostringstream o;
+  o << spec.points() << " settings, one at a time: " << yaml::joinChoices(ladders, ", ") << ", x "
+    << plural(spec.seedsPerPoint(), "seed") << " (the same samples at every setting) = " << plural(plan.samples, "sample");
+  return o.str();
+}
+
 std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store, int ranks) {
   std::ostringstream o;
   const MaterialSpec& m = spec.material;
@@ -182,9 +227,6 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   const ContactSpec& k = spec.contact;
   const CyclicTestSpec& t = spec.test;
   const NumericsSpec& n = spec.numerics;
-
-  std::vector<std::string> covs;
-  for (const CovLevel& level : s.cov) covs.push_back(covText(level));
 
   o << "campaign " << spec.name << " (" << toString(spec.type) << ", schema " << spec.schema << ") from "
     << spec.sourcePath << "\n";
@@ -195,31 +237,7 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   o << "  material:      " << m.name << " (" << m.source << "), " << m.sieveSize.size() << " sieves "
     << num(m.sieveSize.front() * 1e3) << "-" << num(m.sieveSize.back() * 1e3) << " mm, d50 "
     << num(targetPsd(spec).d50() * 1e3) << " mm\n";
-  if (spec.type == CampaignType::Morris) {
-    o << "  samples:       " << spec.points() << " Morris points (" << spec.morris.trajectories << " trajectories x "
-      << spec.morris.parameters.size() + 1 << ", " << spec.morris.levels << " levels) x "
-      << plural(spec.seedsPerPoint(), "seed") << " (the same samples at every point) = " << plural(plan.samples, "sample")
-      << "\n";
-  } else if (spec.type == CampaignType::Convergence) {
-    std::vector<std::string> ladders;
-    for (const ConvergenceLadder& l : spec.convergence.ladders)
-      ladders.push_back(l.name + " (" + std::to_string(l.values.size()) + ")");
-    o << "  samples:       " << spec.points() << " settings, one at a time: " << yaml::joinChoices(ladders, ", ")
-      << ", x " << plural(spec.seedsPerPoint(), "seed") << " (the same samples at every setting) = "
-      << plural(plan.samples, "sample") << "\n";
-  } else if (spec.type == CampaignType::Calibrate) {
-    o << "  samples:       a budget of " << spec.points()
-      << (spec.calibrate.method == CalibrationMethod::Simplex ? " Nelder-Mead" : " Gauss-Newton") << " evaluations x " << plural(spec.seedsPerPoint(), "seed")
-      << " (the same samples at every point) = at most " << plural(plan.samples, "sample") << "\n";
-  } else if (spec.sample.realizationsPerLevel.empty()) {
-    o << "  samples:       " << plural(plan.covLevels, "COV level") << " (" << yaml::joinChoices(covs, ", ") << ") x "
-      << plural(plan.realizations, "realization") << " = " << plural(plan.samples, "sample") << "\n";
-  } else {
-    std::vector<std::string> counts;
-    for (std::int64_t n : spec.sample.realizationsPerLevel) counts.push_back(std::to_string(n));
-    o << "  samples:       " << plural(plan.covLevels, "COV level") << " (" << yaml::joinChoices(covs, ", ") << ") with "
-      << yaml::joinChoices(counts, " and ") << " realizations = " << plural(plan.samples, "sample") << "\n";
-  }
+  o << "  samples:       " << campaignTypeInfo(spec.type).samplesLine(spec, plan) << "\n";
   o << "  tests:         " << plural(plan.samples, "sample") << " x " << plural(plan.csaCount, "CSA") << " ("
     << percentList(t.csa) << ") = " << plural(plan.tests, "test") << "\n";
   if (s.packings.empty()) {

@@ -67,6 +67,13 @@ struct CampaignPlan {
 
 CampaignPlan planCampaign(const CampaignSpec& spec);
 
+/// `check`'s line counting a campaign's samples, one function per campaign type (named by its row in
+/// io/Campaign.cc).
+std::string sweepSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
+std::string morrisSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
+std::string calibrateSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
+std::string convergenceSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
+
 /// The plan for people; `ranks` > 0 adds the wall time with that many working ranks.
 std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store, int ranks = 0);
 /// The same as JSON, with every resolved key of the spec (SI units).

@@ -21,6 +21,8 @@ target_sources(sgf_mc PRIVATE Plan.cc Farm.cc Interrupt.cc Progress.cc verb_stat
 target_sources(sgf_mc PRIVATE verb_analyze.cc)
 # Parameter-point campaigns (Morris, calibrate): the calibration driver; Morris runs through the plan alone.
 target_sources(sgf_mc PRIVATE Calibration.cc)
+# What each campaign type does once read: its task list, its run, its analysis (io/Campaign.cc reads it).
+target_sources(sgf_mc PRIVATE CampaignTypes.cc)
 # The seismic monopile application (analysis/seismic/README.md).
 target_sources(sgf_mc PRIVATE verb_seismic.cc)
 target_link_libraries(sgf_mc PUBLIC sgf_seismic)

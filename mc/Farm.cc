@@ -1,11 +1,10 @@
 #include "Farm.h"
 
 #include "Cpus.h"
-#include "Calibration.h"
+#include "CampaignTypes.h"
 #include "MpiSupport.h"
 #include "StoppingRule.h"
 
-#include "CampaignSummary.h"
 
 #include <dirent.h>
 #include <mpi.h>
@@ -783,13 +782,7 @@ int runCampaignCommand(const RunRequest& request, const std::function<TaskFactor
     collectively([&] { factory = makeFactory(); });
     if (mpi.rank() == 0) std::cout << plan << std::flush;
     reportTaskThreads(*spec, mpi);
-    if (spec->type == CampaignType::Calibrate) return runCalibration(*spec, factory, request.farm);
-    const int code = runCampaign(*spec, factory, request.farm);
-    if (code == 0 && mpi.rank() == 0 && request.summary && spec->type == CampaignType::Sweep) {
-      const StoreReader store(spec->storePath, StoreDamagePolicy::Report);  // an interrupted recompute: pending
-      std::cout << "\nN_U per COV level and CSA (" << spec->storePath << "):\n" << campaignSummary(store) << std::flush;
-    }
-    return code;
+    return campaignTypeActions(spec->type).run(*spec, factory, request.farm, request.summary);
   } catch (const Error& e) {
     if (mpi.rank() == 0) std::cerr << "sgf-mc: " << e.what() << std::endl;
     return e.exitCode();

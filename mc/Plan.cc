@@ -4,7 +4,7 @@
 
 #include "BuildInfo.h"
 #include "CampaignPlan.h"
-#include "MorrisCampaign.h"
+#include "CampaignTypes.h"
 #include "RandomStream.h"
 
 namespace sgf {
@@ -22,16 +22,11 @@ FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
     const CampaignPlan p = planCampaign(spec);
     uniform = p.particles * p.stepsPerCycle * p.typicalCycles * static_cast<double>(spec.test.csa.size());
   }
-  if (spec.type != CampaignType::Sweep) {
+  if (const auto pointsOf = campaignTypeActions(spec.type).points) {
     // Parameter points × seeds, on the campaign's one COV level: every point gets the same samples
     // (the same PSD and cloud seeds; a particle-count ladder draws more grains from the same streams).
     const std::size_t seeds = spec.seedsPerPoint();
-    std::vector<std::vector<double>> points(spec.points());
-    if (spec.type == CampaignType::Morris) {
-      const MorrisDesign design = morrisDesignOf(spec);
-      for (std::size_t i = 0; i < points.size(); ++i) points[i] = design.points()[i].value;
-    }
-    if (spec.type == CampaignType::Convergence) points = spec.convergence.points;  // calibrate: the optimiser names its points as it goes (FarmOptions::adjustPlan)
+    const std::vector<std::vector<double>> points = pointsOf(spec);
     // A point's own cost (a particle or time-step ladder spans an order of magnitude).
     std::vector<double> pointCost(points.size(), uniform);
     for (std::size_t i = 0; i < points.size() && !cost; ++i)
@@ -55,7 +50,7 @@ FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
         plan.tasks.push_back(t);
       }
   }
-  for (std::size_t c = 0; spec.type == CampaignType::Sweep && c < spec.sample.cov.size(); ++c) {
+  for (std::size_t c = 0; !campaignTypeActions(spec.type).points && c < spec.sample.cov.size(); ++c) {
     const double cov = spec.sample.cov[c].seedKey();
     for (std::int64_t r = 0; r < spec.sample.realizationsOf(c); ++r) {
       PlannedTask t;

@@ -8,13 +8,9 @@
 #include <memory>
 #include <set>
 
-#include "AnalysisReport.h"
-#include "AnalysisStore.h"
 #include "BuildInfo.h"
 #include "Campaign.h"
-#include "CampaignAnalysis.h"
-#include "ConvergenceStudy.h"
-#include "MorrisCampaign.h"
+#include "CampaignTypes.h"
 #include "Error.h"
 #include "Store.h"
 #include "Verbs.h"
@@ -37,7 +33,7 @@ std::string defaultOutput(const std::string& store) {
 
 int analyze(const Options& o) {
   if (!std::filesystem::exists(o.store)) throw Error(ErrorKind::BadInput, o.store + ": no such store");
-  const std::string dir = o.out.empty() ? defaultOutput(o.store) : o.out;
+  std::string type;
   {
     const StoreReader reader(o.store);
     // Refused before anything is written: a damaged store gives no table at all (a table without its
@@ -46,60 +42,13 @@ int analyze(const Options& o) {
     if (!reader.info().checksummed())
       std::cerr << "sgf-mc analyze: " << o.store << ": unverified: schema " << reader.info().schemaVersion
                 << " was written before checksums; only the plausibility of its values is checked\n";
-    const std::string type = reader.info().campaignType;
-    // A design is the campaign's: rebuilt from its stored text (relative paths beside the store).
-    const auto storedSpec = [&] {
-      const std::filesystem::path beside = std::filesystem::path(o.store).parent_path() / "campaign.yaml";
-      return parseCampaign(beside.string(), reader.info().campaignYaml, LoadOptions{o.store});
-    };
-    if (type == "convergence") {
-      const ConvergenceAnalysis c = analyzeConvergence(reader, storedSpec());
-      writeConvergenceReport(c, dir);
-      if (!o.quiet) std::cout << convergenceReportText(c);
-      std::cout << "report: " << dir << "/report.md (convergence.csv, monte_carlo_error.csv, plots/)\n";
-      return 0;
-    }
-    if (type == "morris") {
-      const CampaignSpec spec = storedSpec();
-      const MorrisCampaignAnalysis m = analyzeMorrisCampaign(reader, spec);
-      writeMorrisReport(m, dir);
-      if (!o.quiet) std::cout << morrisReportText(m) << "\n";
-      std::cout << "report: " << dir << "/report.md (morris_effects.csv, plots/)\n";
-      return 0;
-    }
-    if (type == "calibrate") {
-      std::cout << "a calibration's report is written by its run: "
-                << defaultOutput(o.store).substr(0, defaultOutput(o.store).size() - 9) << "-calibration/report.md\n";
-      return 0;
-    }
+    type = reader.info().campaignType;
   }
-  AnalysisOptions options;
-  options.idriss = o.idriss;
-  try {
-    // δ_f is the campaign's (the liquefaction criterion N_U was found with).
-    const StoreReader reader(o.store);
-    const std::filesystem::path beside = std::filesystem::path(o.store).parent_path() / "campaign.yaml";
-    const CampaignSpec spec = parseCampaign(beside.string(), reader.info().campaignYaml, LoadOptions{o.store});
-    options.deltaFailure = spec.test.deltaF;
-    options.targetStandardError = spec.sample.targetStandardError;
-    options.minRealizations = static_cast<std::size_t>(spec.sample.minRealizations);
-  } catch (const Error& e) {
-    std::cerr << "sgf-mc analyze: the stored campaign does not parse here (" << e.what()
-              << "); θ is fitted with δ_f = 0.05\n";
-  }
-  // The reader is closed before the store is reopened for writing (HDF5 refuses both in one process).
-  const CampaignAnalysis a = analyzeCampaign(StoreReader(o.store), options);
-  const ReportFiles files = writeReport(a, dir);
-  std::string where;
-  if (!o.noStore) {
-    const AnalysisWrite w = writeAnalysis(o.store, analysisTables(a), SGF_VERSION);
-    where = w.sideFile ? "tables in " + w.path + " (" + w.reason + ")" : "tables in " + w.path + ":/analysis";
-  }
-  if (!o.quiet) std::cout << reportText(a) << "\n";
-  for (const std::string& n : files.notes) std::cerr << "sgf-mc analyze: " << n << "\n";
-  std::cout << "report: " << dir << "/report.md (CSV tables, ensemble.csv, plots/)" << (where.empty() ? "" : "; " + where)
-            << "\n";
-  return 0;
+  // Stores from before campaign types were recorded are sweeps.
+  const CampaignTypeInfo* t = campaignTypeNamed(type.empty() ? "sweep" : type);
+  if (!t) badInput(o.store + ": campaign type '" + type + "' is not one this build knows (" + SGF_VERSION + ")");
+  const AnalyzeRequest request{o.store, o.out.empty() ? defaultOutput(o.store) : o.out, o.quiet, o.idriss, o.noStore};
+  return campaignTypeActions(t->type).analyze(request);
 }
 
 // What a failing analyze made in its output folder is removed again: the folders it created (and

@@ -7,6 +7,7 @@
 #include "Campaign.h"
 #include "CampaignPlan.h"
 #include "CampaignStoreCheck.h"
+#include "CampaignTypes.h"
 #include "Plan.h"
 #include "Verbs.h"
 
@@ -52,9 +53,7 @@ Action addCheckVerb(CLI::App& app) {
     if (o->layoutCores > 0) {
       // The farm is perfectly parallel while there are tasks for every core; threads (less than
       // perfectly parallel) only take the cores that tasks cannot use.
-      // A calibration runs one point's seeds at a time; every other campaign its whole plan.
-      const std::size_t tasks =
-          spec.type == CampaignType::Calibrate ? spec.seedsPerPoint() : makeFarmPlan(spec).tasks.size();
+      const std::size_t tasks = campaignTypeActions(spec.type).concurrentTasks(spec);
       const Layout l = farmLayout(o->layoutCores, tasks, plan.parts);
       std::cout << l.ranks << " " << l.threads << "\n";
       return 0;

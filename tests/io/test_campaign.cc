@@ -470,6 +470,51 @@ TEST(Campaign, ReferenceTableListsEveryKey) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key << " is documented but not in the schema";
 }
 
+// The campaign types are one table: every type has its row in CampaignType order, its name reads back
+// as it, and its own section is a key of the file (and of no other type's campaign).
+TEST(CampaignTypes, EveryTypeHasItsRowAndItsSection) {
+  const std::vector<CampaignType> all = {CampaignType::Sweep, CampaignType::Morris, CampaignType::Calibrate,
+                                         CampaignType::Convergence};
+  ASSERT_EQ(campaignTypes().size(), all.size());
+  const std::vector<std::string> keys = campaignKeyPaths();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const CampaignTypeInfo& t = campaignTypes()[i];
+    EXPECT_EQ(t.type, all[i]);
+    EXPECT_EQ(&campaignTypeInfo(all[i]), &t);
+    ASSERT_NE(campaignTypeNamed(t.name), nullptr) << t.name;
+    EXPECT_EQ(campaignTypeNamed(t.name)->type, all[i]);
+    EXPECT_STREQ(toString(all[i]), t.name);
+    ASSERT_NE(t.samplesLine, nullptr);
+    if (*t.section) {
+      EXPECT_NE(t.read, nullptr) << t.name;
+      const std::string prefix = std::string(t.section) + ".";
+      EXPECT_TRUE(std::any_of(keys.begin(), keys.end(), [&](const std::string& k) { return k.rfind(prefix, 0) == 0; }))
+          << t.section;
+    }
+  }
+  EXPECT_EQ(campaignTypeNamed("moris"), nullptr);
+  const std::set<std::string> names = {"sweep", "morris", "calibrate", "convergence"};
+  for (const CampaignTypeInfo& t : campaignTypes()) EXPECT_TRUE(names.count(t.name)) << t.name;
+}
+
+// What a type counts comes from its row: a sweep has no points, a convergence study its settings ×
+// seeds, a Morris design r·(p + 1) points.
+TEST(CampaignTypes, RowsCountPointsAndSeeds) {
+  TempDir dir;
+  const CampaignSpec sweep = load(dir, "schema: 1\nmaterial: {file: ottawa_f65}\nsample: {cov: [0, 0.1], realizations: 3}\n");
+  EXPECT_EQ(sweep.points(), 0u);
+  EXPECT_TRUE(sweep.pointParameters().empty());
+  EXPECT_EQ(sweep.samples(), 6u);
+  const CampaignSpec c = load(dir, "schema: 1\ncampaign: {type: convergence}\nmaterial: {file: ottawa_f65}\n"
+                                   "sample: {cov: [0], particles: 1000}\nconvergence:\n  seeds: 3\n  settings:\n"
+                                   "    - {name: particles, values: [500, 1000, 2000]}\n");
+  EXPECT_EQ(c.points(), 3u);  // the campaign's own 1000 is a rung
+  EXPECT_EQ(c.seedsPerPoint(), 3u);
+  EXPECT_EQ(c.samples(), 9u);
+  ASSERT_EQ(c.pointParameters().size(), 1u);
+  EXPECT_EQ(c.pointParameters()[0].name, "particles");
+}
+
 TEST(Campaign, ReferenceExampleIsValid) {
   const std::string readme = test::readText(SGF_SOURCE_DIR "/io/campaign-reference.md");
   const std::size_t section = readme.find("<!-- campaign-reference -->");

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "Campaign.h"
+#include "CampaignTypes.h"
 #include "Error.h"
 #include "FarmTestSupport.h"
 #include "ConvergenceStudy.h"
@@ -59,6 +60,23 @@ TEST(Points, MorrisPlanIsTheDesignOnCommonSamples) {
   ASSERT_EQ(dims, (std::vector<std::size_t>{24, 3}));
   for (std::size_t t = 0; t < 24; ++t)
     for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(points[t * 3 + j], plan.tasks[t].key.point[j]);
+}
+
+// Every campaign type has its actions' row, in CampaignType order; what `check --layout` may run at
+// once is a whole plan, but for a calibration one point's seeds.
+TEST(Points, EveryCampaignTypeHasItsActions) {
+  for (const CampaignTypeInfo& t : campaignTypes()) {
+    const CampaignTypeActions& a = campaignTypeActions(t.type);
+    EXPECT_EQ(a.type, t.type) << t.name;
+    EXPECT_NE(a.run, nullptr) << t.name;
+    EXPECT_NE(a.analyze, nullptr) << t.name;
+    EXPECT_NE(a.concurrentTasks, nullptr) << t.name;
+    EXPECT_EQ(a.points == nullptr, t.type == CampaignType::Sweep) << t.name;
+  }
+  test::TempDir dir;
+  const CampaignSpec m = parseCampaign(dir.file("m.yaml"), morrisText(2), LoadOptions{dir.file("m.h5")});
+  EXPECT_EQ(campaignTypeActions(m.type).concurrentTasks(m), 3u * 4u * 2u);
+  EXPECT_EQ(campaignTypeActions(m.type).points(m).size(), 3u * 4u);
 }
 
 TEST(Points, MorrisCampaignRunsAndItsEffectsFollowTheModel) {
