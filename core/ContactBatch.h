@@ -13,11 +13,11 @@
 //   so the engine adds one vector to each particle instead of two or three;
 // - the stress moment Σ f ⊗ l and the dissipations are summed here, in four fixed lanes per quantity
 //   (ordered the same on either instruction set), instead of one pair at a time by the engine.
-// The engine writes each pair's geometry, particles and list slot into the batch, points it at its
-// particle and history arrays (the law reads velocities, springs and stored histories from them by
-// index: copying them into the batch cost more than the law's own arithmetic), calls evaluate(), and
-// writes the new histories and adds the forces and torques to the particles in candidate order, which
-// fixes every sum: a run is bit-identical on the same binary.
+// The engine writes each pair's geometry, particles, list slot and histories into the batch, points it
+// at its particle arrays (the law reads velocities and springs from them by index: copying them into
+// the batch cost more than the law's own arithmetic), calls evaluate(), and writes the new histories
+// and adds the forces and torques to the particles in candidate order, which fixes every sum: a run is
+// bit-identical on the same binary.
 #include <cmath>
 #include <cstdint>
 
@@ -36,15 +36,12 @@ struct ContactBatch {
   const double* k = nullptr;
   const double* v = nullptr;
   const double* w = nullptr;
-  // The contact list's slot of each pair, and its history arrays (shear force and rolling moment x, y, z
-  // interleaved, twisting moment): the law reads the stored values by slot, like the particle data.
+  // The contact list's slot of each pair (for the engine), and the stored histories, copied in: read by
+  // slot inside the law, as the particle data are, they cost more than the copy (more emulated gathers).
   std::int32_t slot[kSize];
-  const double* shear = nullptr;
-  const double* rolling = nullptr;
-  const double* twisting = nullptr;
-  double sx[kSize], sy[kSize], sz[kSize];     // shear force out
-  double mx[kSize], my[kSize], mz[kSize];     // rolling moment out
-  double mt[kSize];                           // twisting moment out
+  double sx[kSize], sy[kSize], sz[kSize];     // shear force in, then out
+  double mx[kSize], my[kSize], mz[kSize];     // rolling moment in, then out
+  double mt[kSize];                           // twisting moment in, then out
   // Outputs: the force on j; the torque on i, a_i·(F_s × n) − M_r − M_tw·n, and on j,
   // a_j·(F_s × n) + M_r + M_tw·n; the dissipations.
   double fx[kSize], fy[kSize], fz[kSize];
@@ -109,7 +106,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
 #pragma GCC ivdep
 #endif
   for (int m = 0; m < n; ++m) {
-    const std::int32_t i = ii[m], j = jj[m], c = slot[m];
+    const std::int32_t i = ii[m], j = jj[m];
     const double ri_ = r[i], rj_ = r[j], ki_ = k[i], kj_ = k[j];
     const double vix_ = v[3 * i], viy_ = v[3 * i + 1], viz_ = v[3 * i + 2];
     const double vjx_ = v[3 * j], vjy_ = v[3 * j + 1], vjz_ = v[3 * j + 2];
@@ -137,7 +134,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
     const double kt = ups * kn;
 
-    double stx = shear[3 * c], sty = shear[3 * c + 1], stz = shear[3 * c + 2];
+    double stx = sx[m], sty = sy[m], stz = sz[m];
     batch::rotateIntoPlane(stx, sty, stz, nx, ny, nz);
     const double slx = vtx * dt, sly = vty * dt, slz = vtz * dt;
     double fsx = stx - kt * slx, fsy = sty - kt * sly, fsz = stz - kt * slz;
@@ -159,7 +156,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
       const double capArm = fn * rmin;
       if constexpr (Rolling) {
         const double kr = alphaR * kt * ri_ * rj_;
-        double stx2 = rolling[3 * c], sty2 = rolling[3 * c + 1], stz2 = rolling[3 * c + 2];
+        double stx2 = mx[m], sty2 = my[m], stz2 = mz[m];
         batch::rotateIntoPlane(stx2, sty2, stz2, nx, ny, nz);
         const double wn = wrx * nx + wry * ny + wrz * nz;
         const double rox = (wrx - wn * nx) * dt, roy = (wry - wn * ny) * dt, roz = (wrz - wn * nz) * dt;
@@ -174,7 +171,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
       if constexpr (Twisting) {
         const double ktw = alphaTw * kt * ri_ * rj_;
         const double twist = (wrx * nx + wry * ny + wrz * nz) * dt;
-        const double before = twisting[c];
+        const double before = mt[m];
         double t = before - ktw * twist;
         const double cap = etaTw * capArm;
         const bool slips = !(std::abs(t) <= cap);

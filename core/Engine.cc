@@ -62,7 +62,7 @@ SGF_BATCH_CLONES double dampedUpdate(double* __restrict vel, const double* __res
 
 // Σ ½(m|v|² + I|ω|²) over n particles, in four partial sums (particle i to sum i mod 4, the same on
 // either instruction set): one chain of dependent additions in particle order was the loop's cost.
-SGF_BATCH_CLONES double kineticEnergy(const double* __restrict v, const double* __restrict w,
+SGF_BATCH_CLONES double kineticSum(const double* __restrict v, const double* __restrict w,
                                       const double* __restrict mass, const double* __restrict inertia, std::size_t n) {
   double sum[4] = {0, 0, 0, 0};
   std::size_t i = 0;
@@ -389,7 +389,7 @@ void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSu
   const std::size_t n = 3 * (hi - lo);
   const double damped = dampedUpdate(flat(p_.v, lo), flat(p_.force, lo), flat(p_.inverseMass, lo), n, lambda, dt) +
                         dampedUpdate(flat(p_.omega, lo), flat(p_.torque, lo), flat(p_.inverseInertia, lo), n, lambda, dt);
-  sums.kinetic = kineticEnergy(flat(p_.v, lo), flat(p_.omega, lo), p_.mass.data() + lo, p_.inertia.data() + lo, hi - lo);
+  sums.kinetic = kineticSum(flat(p_.v, lo), flat(p_.omega, lo), p_.mass.data() + lo, p_.inertia.data() + lo, hi - lo);
   sums.damped = damped;
 }
 
@@ -632,14 +632,26 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   // Out of line: it runs once per batch, and inlined into the candidate scan it took the scan's
   // registers (the scan reloaded its array pointers from the stack for every candidate).
   const auto flush = [&](int n) __attribute__((noinline)) {
+    for (int m = 0; m < n; ++m) {  // the histories of the batch's pairs, now that they are known
+      const std::int32_t c = batch.slot[m];
+      batch.sx[m] = shear[c][0]; batch.sy[m] = shear[c][1]; batch.sz[m] = shear[c][2];
+      if constexpr (Rolling) {
+        batch.mx[m] = rolling[c][0]; batch.my[m] = rolling[c][1]; batch.mz[m] = rolling[c][2];
+      }
+      if constexpr (Twisting) batch.mt[m] = twisting[c];
+    }
     evaluateBatch<Rolling, Twisting>(batch, n, law, dt, l);
+    // The open row's sums in registers for the batch (as captures they would be memory, and every
+    // addition a store-to-load round trip).
+    Vec3 rowForce = fi, rowTorque = ti;
+    std::size_t row = open;
     for (int m = 0; m < n; ++m) {
       const auto i = static_cast<std::size_t>(batch.ii[m]);
-      for (; open < i; ++open) {
-        force[open] += fi;
-        torque[open] += ti;
-        fi.setZero();
-        ti.setZero();
+      for (; row < i; ++row) {
+        force[row] += rowForce;
+        torque[row] += rowTorque;
+        rowForce.setZero();
+        rowTorque.setZero();
       }
       const std::int32_t c = batch.slot[m], j = batch.jj[m];
       Vec3* fj = force + j;
@@ -654,20 +666,20 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       if constexpr (Rolling) rolling[c] = Vec3(batch.mx[m], batch.my[m], batch.mz[m]);
       if constexpr (Twisting) twisting[c] = batch.mt[m];
       const Vec3 f(batch.fx[m], batch.fy[m], batch.fz[m]);
-      fi -= f;
+      rowForce -= f;
       *fj += f;
-      ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);  // shear arm, rolling and twisting, summed in the batch
+      rowTorque += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);  // shear arm, rolling and twisting, summed in the batch
       *tj += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
     }
+    fi = rowForce;
+    ti = rowTorque;
+    open = row;
   };
 
   batch.r = r;
   batch.k = k;
   batch.v = v->data();
   batch.w = w->data();
-  batch.shear = shear->data();
-  batch.rolling = Rolling ? rolling->data() : nullptr;
-  batch.twisting = twisting;
 
   // Each candidate is written to the next batch slot and the slot is kept only if the pair touches:
   // about half touch, in no pattern a branch predictor learns, so the append has no branch on it.

@@ -93,11 +93,9 @@ PairOutput reference(const PairInput& in, const CundallStrackConstants& law, dou
 
 // The particle arrays of a batch: pair m joins particles 2m and 2m + 1, and the law reads their radii,
 // springs, velocities and angular velocities from these arrays, as the engine's pair loop hands it its own.
-// Pair m's histories are in slot m of the history arrays.
 struct ParticleArrays {
-  std::vector<double> r, k, v, w, shear, rolling, twisting;
-  explicit ParticleArrays(int n)
-      : r(2 * n), k(2 * n), v(6 * n), w(6 * n), shear(3 * n), rolling(3 * n), twisting(n) {}
+  std::vector<double> r, k, v, w;
+  explicit ParticleArrays(int n) : r(2 * n), k(2 * n), v(6 * n), w(6 * n) {}
 };
 
 void load(ContactBatch& b, ParticleArrays& a, int m, const PairInput& in) {
@@ -118,15 +116,9 @@ void load(ContactBatch& b, ParticleArrays& a, int m, const PairInput& in) {
   b.k = a.k.data();
   b.v = a.v.data();
   b.w = a.w.data();
-  b.slot[m] = m;
-  for (int d = 0; d < 3; ++d) {
-    a.shear[3 * m + d] = in.shear[d];
-    a.rolling[3 * m + d] = in.rolling[d];
-  }
-  a.twisting[m] = in.twisting;
-  b.shear = a.shear.data();
-  b.rolling = a.rolling.data();
-  b.twisting = a.twisting.data();
+  b.sx[m] = in.shear[0]; b.sy[m] = in.shear[1]; b.sz[m] = in.shear[2];
+  b.mx[m] = in.rolling[0]; b.my[m] = in.rolling[1]; b.mz[m] = in.rolling[2];
+  b.mt[m] = in.twisting;
 }
 
 bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
