@@ -5,19 +5,13 @@
 // Why: one contact is a chain of dependent square roots and divisions (distance, normal, the two
 // rotations into the contact plane, the caps) a few hundred cycles long, and a contact's 600
 // instructions overflow the out-of-order window, so the one-pair loop ran at the chain's latency.
-// Lane by lane this is the law of CundallStrack.h with no contraction; it differs from the one-pair
-// code in three places, each for speed and each at the last bits only (tests/core/test_contact_batch.cc
-// compares 1000 pairs against the one-pair law within a few ulps):
-// - the normal is the branch times 1/|l| (one division instead of three);
-// - a pair's torques on i and on j are summed in the batch (shear arm, rolling and twisting moment),
-//   so the engine adds one vector to each particle instead of two or three;
-// - the stress moment Σ f ⊗ l and the dissipations are summed here, in four fixed lanes per quantity
-//   (ordered the same on either instruction set), instead of one pair at a time by the engine.
-// The engine writes each pair's geometry, particles, list slot and histories into the batch, points it
-// at its particle arrays (the law reads velocities and springs from them by index: copying them into
-// the batch cost more than the law's own arithmetic), calls evaluate(), and writes the new histories
-// and adds the forces and torques to the particles in candidate order, which fixes every sum: a run is
-// bit-identical on the same binary.
+// Lane by lane this is the same IEEE arithmetic as the scalar law, in the same order (no contraction,
+// no reassociation; the caps are selects of values computed either way), so the trajectory is
+// bit-identical to the scalar loop it replaced (tests/core/test_contact_batch.cc checks it pair by pair).
+// The engine writes the geometry and the histories into the batch, points it at its particle arrays
+// (the law reads velocities and springs from them by index: copying them into the batch cost more than
+// the law's own arithmetic), calls evaluate(), and adds the outputs to the particles in candidate order,
+// which fixes every sum.
 #include <cmath>
 #include <cstdint>
 
@@ -27,7 +21,8 @@ namespace sgf {
 
 struct ContactBatch {
   static constexpr int kSize = 64;
-  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|².
+  // Inputs, per pair: the branch l = x_j + shift − x_i and |l|², and the stored shear force and rolling
+  // and twisting moments.
   double bx[kSize], by[kSize], bz[kSize], d2[kSize];
   // The two particles of each pair, and the particle arrays the law reads their radii, springs,
   // velocities and angular velocities from (x, y, z interleaved): read in place, not copied into the batch.
@@ -36,29 +31,15 @@ struct ContactBatch {
   const double* k = nullptr;
   const double* v = nullptr;
   const double* w = nullptr;
-  // The contact list's slot of each pair (for the engine), and the stored histories, copied in: read by
-  // slot inside the law, as the particle data are, they cost more than the copy (more emulated gathers).
-  std::int32_t slot[kSize];
   double sx[kSize], sy[kSize], sz[kSize];     // shear force in, then out
   double mx[kSize], my[kSize], mz[kSize];     // rolling moment in, then out
   double mt[kSize];                           // twisting moment in, then out
-  // Outputs: the force on j; the torque on i, a_i·(F_s × n) − M_r − M_tw·n, and on j,
-  // a_j·(F_s × n) + M_r + M_tw·n; the dissipations.
+  // Outputs: the force on j, a_i·(F_s × n) and a_j·(F_s × n), the twisting moment vector, dissipations.
   double fx[kSize], fy[kSize], fz[kSize];
   double tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
+  double twx[kSize], twy[kSize], twz[kSize];
   double friction[kSize], rollingLoss[kSize], twistingLoss[kSize];
-  // Running sums over every batch since clearSums(), four lanes each (pair m of a batch goes to lane
-  // m mod 4): the stress moment Σ f ⊗ l (f_a·l_b, row-major a, b), the friction loss and the rolling
-  // plus twisting loss.
-  double momentSum[9][4], frictionSum[4], rollingSum[4];
-
-  void clearSums() {
-    for (auto& row : momentSum)
-      for (double& x : row) x = 0;
-    for (int l = 0; l < 4; ++l) frictionSum[l] = rollingSum[l] = 0;
-  }
-  /// The sums' lanes added in a fixed order.
-  static double total(const double lanes[4]) { return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]); }
+  double moment[9][kSize];  // f_a·l_b, the pair's term of the stress moment Σ f ⊗ l (row-major a, b)
 
   template <bool Rolling, bool Twisting>
   void evaluate(int n, const CundallStrackConstants& law, double dt, const Mat3& gradient);
@@ -113,8 +94,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     const double wix_ = w[3 * i], wiy_ = w[3 * i + 1], wiz_ = w[3 * i + 2];
     const double wjx_ = w[3 * j], wjy_ = w[3 * j + 1], wjz_ = w[3 * j + 2];
     const double dist = std::sqrt(d2[m]);
-    const double inverse = 1 / dist;
-    const double nx = bx[m] * inverse, ny = by[m] * inverse, nz = bz[m] * inverse;
+    const double nx = bx[m] / dist, ny = by[m] / dist, nz = bz[m] / dist;
     const double reach = ri_ + rj_;
     const double overlap = reach - dist;
     const double kn = sf * ki_ * kj_ / (ki_ + kj_);
@@ -145,10 +125,17 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     fx[m] = fn * nx + fsx;
     fy[m] = fn * ny + fsy;
     fz[m] = fn * nz + fsz;
+    moment[0][m] = fx[m] * bx[m]; moment[1][m] = fx[m] * by[m]; moment[2][m] = fx[m] * bz[m];
+    moment[3][m] = fy[m] * bx[m]; moment[4][m] = fy[m] * by[m]; moment[5][m] = fy[m] * bz[m];
+    moment[6][m] = fz[m] * bx[m]; moment[7][m] = fz[m] * by[m]; moment[8][m] = fz[m] * bz[m];
     // F_s × n = −n × F_s: the shear force's moment about each centre per unit arm.
     const double qx = fsy * nz - fsz * ny, qy = fsz * nx - fsx * nz, qz = fsx * ny - fsy * nx;
-    double tx = ai * qx, ty = ai * qy, tz = ai * qz;     // on i
-    double ux = aj * qx, uy = aj * qy, uz = aj * qz;     // on j
+    tix[m] = ai * qx;
+    tiy[m] = ai * qy;
+    tiz[m] = ai * qz;
+    tjx[m] = aj * qx;
+    tjy[m] = aj * qy;
+    tjz[m] = aj * qz;
 
     if constexpr (Rolling || Twisting) {
       const double wrx = wjx_ - wix_, wry = wjy_ - wiy_, wrz = wjz_ - wiz_;
@@ -165,8 +152,6 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
         mx[m] = mrx;
         my[m] = mry;
         mz[m] = mrz;
-        tx -= mrx; ty -= mry; tz -= mrz;
-        ux += mrx; uy += mry; uz += mrz;
       }
       if constexpr (Twisting) {
         const double ktw = alphaTw * kt * ri_ * rj_;
@@ -178,28 +163,12 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
         t = slips ? std::copysign(cap, t) : t;
         twistingLoss[m] = slips ? -0.5 * (before + t) * twist - (cap * cap - before * before) / (2 * ktw) : 0.0;
         mt[m] = t;
-        const double twx = t * nx, twy = t * ny, twz = t * nz;
-        tx -= twx; ty -= twy; tz -= twz;
-        ux += twx; uy += twy; uz += twz;
+        twx[m] = t * nx;
+        twy[m] = t * ny;
+        twz[m] = t * nz;
       }
     }
-    tix[m] = tx; tiy[m] = ty; tiz[m] = tz;
-    tjx[m] = ux; tjy[m] = uy; tjz[m] = uz;
   }
-
-  // The sums, over whole groups of four: the tail of a batch is padded with zeros (x + 0 is x).
-  const int padded = (n + 3) & ~3;
-  for (int m = n; m < padded; ++m) fx[m] = fy[m] = fz[m] = bx[m] = by[m] = bz[m] = friction[m] = rollingLoss[m] =
-      twistingLoss[m] = 0;
-  for (int m = 0; m < padded; m += 4)
-    for (int l = 0; l < 4; ++l) {
-      const double f[3] = {fx[m + l], fy[m + l], fz[m + l]}, b[3] = {bx[m + l], by[m + l], bz[m + l]};
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) momentSum[3 * a + c][l] += f[a] * b[c];
-      frictionSum[l] += friction[m + l];
-      if constexpr (Rolling) rollingSum[l] += rollingLoss[m + l];
-      if constexpr (Twisting) rollingSum[l] += twistingLoss[m + l];
-    }
 }
 
 }  // namespace sgf

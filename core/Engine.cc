@@ -60,23 +60,6 @@ SGF_BATCH_CLONES double dampedUpdate(double* __restrict vel, const double* __res
   return ((work[0] + work[1]) + (work[2] + work[3])) * halfDt;
 }
 
-// Σ ½(m|v|² + I|ω|²) over n particles, in four partial sums (particle i to sum i mod 4, the same on
-// either instruction set): one chain of dependent additions in particle order was the loop's cost.
-SGF_BATCH_CLONES double kineticSum(const double* __restrict v, const double* __restrict w,
-                                      const double* __restrict mass, const double* __restrict inertia, std::size_t n) {
-  double sum[4] = {0, 0, 0, 0};
-  std::size_t i = 0;
-  const auto term = [&](std::size_t q) {
-    const std::size_t k = 3 * q;
-    return 0.5 * (mass[q] * ((v[k] * v[k] + v[k + 1] * v[k + 1]) + v[k + 2] * v[k + 2]) +
-                  inertia[q] * ((w[k] * w[k] + w[k + 1] * w[k + 1]) + w[k + 2] * w[k + 2]));
-  };
-  for (; i + 4 <= n; i += 4)
-    for (std::size_t l = 0; l < 4; ++l) sum[l] += term(i + l);
-  for (; i < n; ++i) sum[0] += term(i);
-  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
-}
-
 // The position update in a cell whose H is diagonal (every triaxial test and isotropic compression):
 // the same products as the matrix form without its terms of zero, so the same doubles (up to the sign
 // of a zero), over the particles' components in one loop the compiler vectorises.
@@ -383,13 +366,16 @@ double Engine::energyImbalance() const {
 }
 
 // 1. Velocities, with local non-viscous damping F_d = −λ·|F|·sign(v) per component, v estimated at t.
-// One elementwise loop over the components (vectorised), then the kinetic energy.
+// One elementwise loop over the components (vectorised), then the kinetic energy in particle order.
 void Engine::advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums) {
   const double lambda = settings_.damping;
   const std::size_t n = 3 * (hi - lo);
   const double damped = dampedUpdate(flat(p_.v, lo), flat(p_.force, lo), flat(p_.inverseMass, lo), n, lambda, dt) +
                         dampedUpdate(flat(p_.omega, lo), flat(p_.torque, lo), flat(p_.inverseInertia, lo), n, lambda, dt);
-  sums.kinetic = kineticSum(flat(p_.v, lo), flat(p_.omega, lo), p_.mass.data() + lo, p_.inertia.data() + lo, hi - lo);
+  double kinetic = 0;
+  for (std::size_t i = lo; i < hi; ++i)
+    kinetic += 0.5 * (p_.mass[i] * p_.v[i].squaredNorm() + p_.inertia[i] * p_.omega[i].squaredNorm());
+  sums.kinetic = kinetic;
   sums.damped = damped;
 }
 
@@ -593,11 +579,9 @@ void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, do
 // next cut slot instead (zero when the pair does not touch), in candidate order.
 //
 // Three phases per batch of touching pairs: find them (about half the candidates touch, in no pattern
-// a branch predictor could learn, so the append is branch-free) and note their geometry; evaluate the
-// law over the batch (ContactBatch.h); add the forces and torques to the particles in candidate order.
-// The per-particle sums run in the order of a one-pair loop; a pair's torque terms are combined in the
-// batch first, and the stress moment and dissipations are summed there in four lanes, so the bits
-// differ from the one-pair loop's at the last place (and the run is bit-identical on the same binary).
+// a branch predictor could learn, so the append is branch-free) and gather their inputs; evaluate the
+// law over the batch (ContactBatch.h); add the results to the particles in candidate order. The sums
+// run in exactly the order of a one-pair loop, so the trajectory is bit-identical to it.
 template <bool Rolling, bool Twisting, bool Partitioned>
 void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
   const CundallStrackConstants law(law_);
@@ -620,40 +604,28 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
 
   ContactBatch batch;  // on the stack: one per thread of a partitioned scene
   constexpr int kSize = ContactBatch::kSize;
+  std::int32_t slotOf[kSize];
   std::int32_t cutOf[kSize];  // partitioned: the pair's cut slot, or −1 for a partner in this part
 
-  batch.clearSums();  // the stress moment and the dissipations are summed in the batch
+  Mat3 moment = Mat3::Zero();
+  double friction = 0, rollingLoss = 0;
   std::size_t contacts = 0;
   std::size_t slot = 0;
   // The row whose sums are open, and its sums; rows close in order (force[i] += fi), touching or not.
   std::size_t open = lo;
   Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
 
-  // Out of line: it runs once per batch, and inlined into the candidate scan it took the scan's
-  // registers (the scan reloaded its array pointers from the stack for every candidate).
-  const auto flush = [&](int n) __attribute__((noinline)) {
-    for (int m = 0; m < n; ++m) {  // the histories of the batch's pairs, now that they are known
-      const std::int32_t c = batch.slot[m];
-      batch.sx[m] = shear[c][0]; batch.sy[m] = shear[c][1]; batch.sz[m] = shear[c][2];
-      if constexpr (Rolling) {
-        batch.mx[m] = rolling[c][0]; batch.my[m] = rolling[c][1]; batch.mz[m] = rolling[c][2];
-      }
-      if constexpr (Twisting) batch.mt[m] = twisting[c];
-    }
+  const auto flush = [&](int n) {
     evaluateBatch<Rolling, Twisting>(batch, n, law, dt, l);
-    // The open row's sums in registers for the batch (as captures they would be memory, and every
-    // addition a store-to-load round trip).
-    Vec3 rowForce = fi, rowTorque = ti;
-    std::size_t row = open;
     for (int m = 0; m < n; ++m) {
       const auto i = static_cast<std::size_t>(batch.ii[m]);
-      for (; row < i; ++row) {
-        force[row] += rowForce;
-        torque[row] += rowTorque;
-        rowForce.setZero();
-        rowTorque.setZero();
+      for (; open < i; ++open) {
+        force[open] += fi;
+        torque[open] += ti;
+        fi.setZero();
+        ti.setZero();
       }
-      const std::int32_t c = batch.slot[m], j = batch.jj[m];
+      const std::int32_t c = slotOf[m], j = batch.jj[m];
       Vec3* fj = force + j;
       Vec3* tj = torque + j;
       if constexpr (Partitioned) {
@@ -663,23 +635,45 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         }
       }
       shear[c] = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
-      if constexpr (Rolling) rolling[c] = Vec3(batch.mx[m], batch.my[m], batch.mz[m]);
-      if constexpr (Twisting) twisting[c] = batch.mt[m];
+      friction += batch.friction[m];
       const Vec3 f(batch.fx[m], batch.fy[m], batch.fz[m]);
-      rowForce -= f;
+      fi -= f;
       *fj += f;
-      rowTorque += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);  // shear arm, rolling and twisting, summed in the batch
+      ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);
       *tj += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
+      if constexpr (Rolling) {
+        const Vec3 mr(batch.mx[m], batch.my[m], batch.mz[m]);
+        rollingLoss += batch.rollingLoss[m];
+        rolling[c] = mr;
+        ti -= mr;
+        *tj += mr;
+      }
+      if constexpr (Twisting) {
+        const Vec3 mt(batch.twx[m], batch.twy[m], batch.twz[m]);
+        rollingLoss += batch.twistingLoss[m];
+        twisting[c] = batch.mt[m];
+        ti -= mt;
+        *tj += mt;
+      }
+      for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.moment[e][m];
     }
-    fi = rowForce;
-    ti = rowTorque;
-    open = row;
   };
 
   batch.r = r;
   batch.k = k;
   batch.v = v->data();
   batch.w = w->data();
+  // The histories of a batch's pairs, once its touching pairs are known.
+  const auto gather = [&](int n) {
+    for (int m = 0; m < n; ++m) {
+      const std::int32_t c = slotOf[m];
+      batch.sx[m] = shear[c][0]; batch.sy[m] = shear[c][1]; batch.sz[m] = shear[c][2];
+      if constexpr (Rolling) {
+        batch.mx[m] = rolling[c][0]; batch.my[m] = rolling[c][1]; batch.mz[m] = rolling[c][2];
+      }
+      if constexpr (Twisting) batch.mt[m] = twisting[c];
+    }
+  };
 
   // Each candidate is written to the next batch slot and the slot is kept only if the pair touches:
   // about half touch, in no pattern a branch predictor learns, so the append has no branch on it.
@@ -709,19 +703,21 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         if constexpr (Twisting) twisting[c] = 0;
       }
       active[c] = touches;
-      batch.slot[n] = c;
+      slotOf[n] = c;
       batch.ii[n] = static_cast<std::int32_t>(i);
       batch.jj[n] = j;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;
       n += touches;
       if (n == kSize) {
         contacts += static_cast<std::size_t>(n);
+        gather(n);
         flush(n);
         n = 0;
       }
     }
   }
   contacts += static_cast<std::size_t>(n);
+  gather(n);
   flush(n);
   for (; open < hi; ++open) {
     force[open] += fi;
@@ -730,9 +726,9 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
     ti.setZero();
   }
 
-  for (int e = 0; e < 9; ++e) sums.moment(e / 3, e % 3) = ContactBatch::total(batch.momentSum[e]);
-  sums.friction = ContactBatch::total(batch.frictionSum);
-  sums.rolling = ContactBatch::total(batch.rollingSum);
+  sums.moment = moment;
+  sums.friction = friction;
+  sums.rolling = rollingLoss;
   sums.contacts = contacts;
 }
 
