@@ -10,6 +10,7 @@ add_library(sgf_core STATIC
   PeriodicCell.cc
   RandomPacking.cc
   RealizationResult.cc
+  RecordSchema.cc
   RandomStream.cc
 )
 target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

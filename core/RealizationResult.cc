@@ -1,84 +1,116 @@
 #include "RealizationResult.h"
 
+#include <type_traits>
+
 #include "BinaryStream.h"
+#include "RecordSchema.h"
 
 namespace sgf {
 
 namespace {
 using namespace binary;
 
-void putGrading(std::ostream& out, const GradingStatistics& g) {
-  putVector(out, g.percentFiner);
-  put(out, g.d10); put(out, g.d30); put(out, g.d50); put(out, g.d60); put(out, g.cu); put(out, g.cc); put(out, g.fines);
-}
-void getGrading(std::istream& in, GradingStatistics& g) {
-  getVector(in, g.percentFiner);
-  get(in, g.d10); get(in, g.d30); get(in, g.d50); get(in, g.d60); get(in, g.cu); get(in, g.cc); get(in, g.fines);
-}
+template <class T>
+struct IsVector : std::false_type {};
+template <class T>
+struct IsVector<std::vector<T>> : std::true_type {};
 
-void putTest(std::ostream& out, const CyclicTestResult& t) {
-  putVector(out, t.cycles); putVector(out, t.delta);
-  put(out, t.byDegradation); put(out, t.byPressure); put(out, t.byStrain); put(out, t.control);
-  put(out, t.csr); put(out, t.csa); put(out, t.p0); put(out, t.voidRatio); put(out, t.inertialNumber);
-  put(out, t.inertialNumberMax); put(out, t.volumeDrift); put(out, t.steps); put(out, t.wallSeconds);
-  putString(out, t.stopReason);
-  put(out, static_cast<std::uint64_t>(t.warnings.size()));
-  for (const auto& w : t.warnings) putString(out, w);
-  putVector(out, t.history);
-}
-void getTest(std::istream& in, CyclicTestResult& t) {
-  getVector(in, t.cycles); getVector(in, t.delta);
-  get(in, t.byDegradation); get(in, t.byPressure); get(in, t.byStrain); get(in, t.control);
-  get(in, t.csr); get(in, t.csa); get(in, t.p0); get(in, t.voidRatio); get(in, t.inertialNumber);
-  get(in, t.inertialNumberMax); get(in, t.volumeDrift); get(in, t.steps); get(in, t.wallSeconds);
-  t.stopReason = getString(in);
-  std::uint64_t n = 0;
-  get(in, n);
-  if (n > 1000) throw Error(ErrorKind::Runtime, "checkpoint corrupt (warnings)");
-  t.warnings.resize(n);
-  for (auto& w : t.warnings) w = getString(in);
-  getVector(in, t.history);
+struct Save {
+  std::ostream& out;
+  template <class T>
+  void operator()(const T& v) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      putString(out, v);
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+      put(out, static_cast<std::uint64_t>(v.size()));
+      for (const std::string& s : v) putString(out, s);
+    } else if constexpr (IsVector<T>::value) {
+      putVector(out, v);
+    } else {
+      put(out, v);
+    }
+  }
+  template <class T>
+  void count(const std::vector<T>& v, std::uint64_t) { put(out, static_cast<std::uint64_t>(v.size())); }
+  void field(const RecordField& f, const RealizationResult& r, std::size_t test, std::size_t cycle) {
+    if (f.getRow) return putVector(out, f.getRow(r));
+    const FieldValue v = f.get(r, test, cycle);
+    if (f.type == FieldType::Text) putString(out, std::get<std::string>(v));
+    else put(out, std::get<double>(v));
+  }
+};
+
+struct Load {
+  std::istream& in;
+  template <class T>
+  void operator()(T& v) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      v = getString(in);
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+      count(v, 1000);
+      for (std::string& s : v) s = getString(in);
+    } else if constexpr (IsVector<T>::value) {
+      getVector(in, v);
+    } else {
+      get(in, v);
+    }
+  }
+  template <class T>
+  void count(std::vector<T>& v, std::uint64_t max) {
+    std::uint64_t n = 0;
+    get(in, n);
+    if (n > max) throw Error(ErrorKind::Runtime, "checkpoint corrupt (a list of " + std::to_string(n) + ")");
+    v.resize(n);
+  }
+  void field(const RecordField& f, RealizationResult& r, std::size_t test, std::size_t cycle) {
+    if (f.setRow) {
+      std::vector<double> row;
+      getVector(in, row);
+      return f.setRow(r, row);
+    }
+    if (f.type == FieldType::Text) return f.set(r, test, cycle, getString(in));
+    double x = 0;
+    get(in, x);
+    f.set(r, test, cycle, x);
+  }
+};
+
+bool realizationShape(FieldShape s) { return s == FieldShape::Task || s == FieldShape::Sieves || s == FieldShape::Parameters; }
+
+// One listing for both directions (Save on a const record, Load on a mutable one): the table's exact
+// fields, then what the store keeps outside the record (the plan's keys, the task's reason) or only in
+// part (the repairs as flags, the stop reason as a code, the first warning) or not at all.
+template <class Io, class Record>
+void transfer(Io& io, Record& r) {
+  io(r.covIndex); io(r.realization); io(r.cov); io(r.failure);
+  io(r.repairs.clampedBelow); io(r.repairs.clampedAbove); io(r.repairs.raised);
+  io(r.consolidation.settled);
+  const std::vector<RecordField>& fields = recordFields();
+  for (const RecordField& f : fields)
+    if (f.exact && realizationShape(f.shape)) io.field(f, r, 0, 0);
+  io.count(r.tests, 10000);
+  for (std::size_t j = 0; j < r.tests.size(); ++j) {
+    for (const RecordField& f : fields)
+      if (f.exact && f.shape == FieldShape::Tests) io.field(f, r, j, 0);
+    auto& t = r.tests[j].result;
+    io(t.stopReason); io(t.warnings); io(t.history);
+    io.count(t.cycles, 1ull << 24);
+    for (std::size_t k = 0; k < t.cycles.size(); ++k)
+      for (const RecordField& f : fields)
+        if (f.exact && f.shape == FieldShape::Cycles) io.field(f, r, j, k);
+  }
 }
 }  // namespace
 
 void saveResult(std::ostream& out, const RealizationResult& r) {
-  put(out, r.covIndex); put(out, r.realization); put(out, r.cov);
-  putVector(out, r.parameters);
-  putVector(out, r.targetPercentFiner);
-  putVector(out, r.repairs.clampedBelow); putVector(out, r.repairs.clampedAbove); putVector(out, r.repairs.raised);
-  put(out, r.particles); put(out, r.scaleFactor); put(out, r.cloudEdge);
-  putGrading(out, r.byMass); putGrading(out, r.byNumber);
-  put(out, r.consolidation);
-  put(out, static_cast<std::uint64_t>(r.tests.size()));
-  for (const TestRecord& t : r.tests) {
-    put(out, t.amplitude); put(out, t.frequency); put(out, t.density);
-    putTest(out, t.result);
-    putString(out, t.failure);
-  }
-  putString(out, r.failure);
-  put(out, r.wallSeconds); put(out, r.steps);
+  Save save{out};
+  transfer(save, r);
 }
 
 RealizationResult loadResult(std::istream& in) {
   RealizationResult r;
-  get(in, r.covIndex); get(in, r.realization); get(in, r.cov);
-  getVector(in, r.parameters);
-  getVector(in, r.targetPercentFiner);
-  getVector(in, r.repairs.clampedBelow); getVector(in, r.repairs.clampedAbove); getVector(in, r.repairs.raised);
-  get(in, r.particles); get(in, r.scaleFactor); get(in, r.cloudEdge);
-  getGrading(in, r.byMass); getGrading(in, r.byNumber);
-  get(in, r.consolidation);
-  std::uint64_t n = 0;
-  get(in, n);
-  if (n > 10000) throw Error(ErrorKind::Runtime, "checkpoint corrupt (tests)");
-  r.tests.resize(n);
-  for (TestRecord& t : r.tests) {
-    get(in, t.amplitude); get(in, t.frequency); get(in, t.density);
-    getTest(in, t.result);
-    t.failure = getString(in);
-  }
-  r.failure = getString(in);
-  get(in, r.wallSeconds); get(in, r.steps);
+  Load load{in};
+  transfer(load, r);
   return r;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // A thin RAII layer over the HDF5 C API (HighFive is not packaged in Debian 12): owning handles,
 // error checks that throw sgf::Error(Runtime) naming the object, fixed-length string types and
-// scalar attributes. Used by the store (Store.cc); nothing here knows the store's schema.
+// scalar attributes. Used by the store, its /analysis group and the store check; nothing here knows
+// the store's schema.
 #include <hdf5.h>
 
 #include <cstdint>

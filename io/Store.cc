@@ -21,6 +21,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "CampaignStoreCheck.h"
@@ -32,7 +33,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-enum class Kind { F64, I64, U64, I32, U32, I8, U8, Str };
+using Kind = FieldType;
 enum class Dim { T, TS, TC, TCK, TP, TD, L, LS, C, S, One };
 
 // A row's checksum is taken over the bytes a task hands to HDF5, which are the file's bytes only
@@ -45,109 +46,52 @@ struct Def {
   Dim dim;
   const char* units;
   const char* description;
+  const RecordField* field = nullptr;  // a field of the record (core/RecordSchema.h); null: the store's own
 };
 
-// The schema, version kStoreSchemaVersion. Order = creation order.
+Dim dimOf(FieldShape shape) {
+  switch (shape) {
+    case FieldShape::Task: return Dim::T;
+    case FieldShape::Sieves: return Dim::TS;
+    case FieldShape::Parameters: return Dim::TP;
+    case FieldShape::Tests: return Dim::TC;
+    case FieldShape::Cycles: return Dim::TCK;
+  }
+  return Dim::T;
+}
+
+// The schema, version kStoreSchemaVersion: the store's own datasets around the record's fields.
+// Order = creation order (and the order of the checksum columns).
 const std::vector<Def>& schema() {
-  static const std::vector<Def> defs = {
-      // The plan.
-      {"/plan/cov", Kind::F64, Dim::L, "-", "COV level of the sweep (its seed key; the mean of per-sieve values)"},
-      {"/plan/cov_per_sieve", Kind::F64, Dim::LS, "-", "COV of every sieve at each level"},
-      {"/plan/csa", Kind::F64, Dim::C, "-", "single-amplitude axial strain of each test (0.002 = 0.2 %)"},
-      {"/plan/sieve_size", Kind::F64, Dim::S, "m", "sieve sizes of the material, fine to coarse"},
-      {"/plan/target_percent_finer", Kind::F64, Dim::S, "%", "the material's target percent finer by mass"},
-      // The task table.
-      {"/tasks/status", Kind::I8, Dim::T, "-", "0 pending, 1 done, 2 failed (written last)"},
-      {"/tasks/reason", Kind::Str, Dim::T, "-", "why the task failed (empty unless failed)"},
-      {"/tasks/cov_index", Kind::I64, Dim::T, "-", "index of the COV level in /plan/cov"},
-      {"/tasks/realization", Kind::I64, Dim::T, "-", "0-based realization within its COV level"},
-      {"/tasks/cov", Kind::F64, Dim::T, "-", "the COV level's value"},
-      {"/tasks/seed_psd", Kind::U64, Dim::T, "-", "seed of the stream 'psd' (core/README.md §6)"},
-      {"/tasks/seed_radii", Kind::U64, Dim::T, "-", "seed of the stream 'radii'"},
-      {"/tasks/seed_placement", Kind::U64, Dim::T, "-", "seed of the stream 'placement'"},
-      {"/tasks/expected_cost", Kind::F64, Dim::T, "particle-steps", "the plan's rough cost, for scheduling"},
-      {"/tasks/wall_seconds", Kind::F64, Dim::T, "s", "wall time of the task (all its attempts)"},
-      {"/tasks/steps", Kind::U64, Dim::T, "steps", "DEM steps of the task"},
-      {"/tasks/tests_run", Kind::I32, Dim::T, "-", "tests the task ran (CSAs in order)"},
-      {"/tasks/parameters", Kind::F64, Dim::TP, "-", "the task's parameter point, in the units of its keys (attribute parameter_names)"},
-      {"/tasks/checksum", Kind::U32, Dim::TD, "-", "CRC-32 (zlib) of the task's row of each dataset named in attribute datasets; written just before the status"},
-      // The sample.
-      {"/sample/particles", Kind::I64, Dim::T, "-", "particle count N"},
-      {"/sample/scale_factor", Kind::F64, Dim::T, "-", "size scale s of fixed_cell_and_count, else 1"},
-      {"/sample/cloud_edge", Kind::F64, Dim::T, "m", "edge of the gas-like cloud's periodic cube"},
-      {"/sample/target_percent_finer", Kind::F64, Dim::TS, "%", "the perturbed, repaired target curve of the sample"},
-      {"/sample/percent_finer_mass", Kind::F64, Dim::TS, "%", "generated percent finer by mass at each sieve"},
-      {"/sample/percent_finer_number", Kind::F64, Dim::TS, "%", "generated percent finer by number at each sieve"},
-      {"/sample/d10_mass", Kind::F64, Dim::T, "m", "D10 by mass of the drawn sizes (before the scale factor)"},
-      {"/sample/d30_mass", Kind::F64, Dim::T, "m", "D30 by mass"},
-      {"/sample/d50_mass", Kind::F64, Dim::T, "m", "D50 by mass"},
-      {"/sample/d60_mass", Kind::F64, Dim::T, "m", "D60 by mass"},
-      {"/sample/cu_mass", Kind::F64, Dim::T, "-", "Cu = D60/D10 by mass"},
-      {"/sample/cc_mass", Kind::F64, Dim::T, "-", "Cc = D30^2/(D10 D60) by mass"},
-      {"/sample/fines_mass", Kind::F64, Dim::T, "%", "fines content by mass"},
-      {"/sample/d10_number", Kind::F64, Dim::T, "m", "D10 by number"},
-      {"/sample/d30_number", Kind::F64, Dim::T, "m", "D30 by number"},
-      {"/sample/d50_number", Kind::F64, Dim::T, "m", "D50 by number"},
-      {"/sample/d60_number", Kind::F64, Dim::T, "m", "D60 by number"},
-      {"/sample/cu_number", Kind::F64, Dim::T, "-", "Cu by number"},
-      {"/sample/cc_number", Kind::F64, Dim::T, "-", "Cc by number"},
-      {"/sample/fines_number", Kind::F64, Dim::T, "%", "fines content by number"},
-      {"/sample/repair_flags", Kind::U8, Dim::TS, "-", "PSD repairs per sieve: 1 clamped below, 2 clamped above, 4 raised"},
-      {"/sample/repairs_clamped_below", Kind::I32, Dim::T, "-", "sieves clamped to 0 %"},
-      {"/sample/repairs_clamped_above", Kind::I32, Dim::T, "-", "sieves clamped to 100 %"},
-      {"/sample/repairs_raised", Kind::I32, Dim::T, "-", "sieves raised to the running maximum"},
-      // The consolidation.
-      {"/consolidation/void_ratio", Kind::F64, Dim::T, "-", "void ratio e the tests start from"},
-      {"/consolidation/pressure", Kind::F64, Dim::T, "Pa", "mean stress p the tests start from"},
-      {"/consolidation/friction_at_target_deg", Kind::F64, Dim::T, "degree", "friction at which e <= e0 was reached"},
-      {"/consolidation/void_ratio_initial", Kind::F64, Dim::T, "-", "e after the isotropic compression at the initial friction"},
-      {"/consolidation/unbalanced", Kind::F64, Dim::T, "-", "unbalanced-force ratio at the end"},
-      {"/consolidation/friction_steps", Kind::I32, Dim::T, "-", "friction reductions"},
-      {"/consolidation/re_servoed", Kind::I8, Dim::T, "-", "1 when the calibrated swap needed a re-servo to sigma0"},
-      {"/consolidation/steps", Kind::U64, Dim::T, "steps", "DEM steps of the consolidation"},
-      {"/consolidation/coordination", Kind::F64, Dim::T, "-", "coordination number Z the tests start from"},
-      {"/consolidation/void_ratio_before", Kind::F64, Dim::T, "-", "e of the sample as it came (cloud or imported packing)"},
-      {"/consolidation/pressure_before", Kind::F64, Dim::T, "Pa", "p of the sample as it came, zero contact history"},
-      {"/consolidation/coordination_before", Kind::F64, Dim::T, "-", "Z of the sample as it came"},
-      {"/consolidation/as_is", Kind::I8, Dim::T, "-", "1: an imported packing kept as it is (consolidation.mode: as_is)"},
-      // The tests.
-      {"/tests/amplitude", Kind::F64, Dim::TC, "-", "CSA (strain control) or CSR (stress control) asked for"},
-      {"/tests/frequency", Kind::F64, Dim::TC, "Hz", "loading frequency after time scaling"},
-      {"/tests/density", Kind::F64, Dim::TC, "kg/m^3", "grain density of the test after time scaling"},
-      {"/tests/nu", Kind::F64, Dim::TC, "cycles", "criterion (a) delta_N <= delta_f: N_U when met, cycles run when censored"},
-      {"/tests/nu_met", Kind::I8, Dim::TC, "-", "1 when criterion (a) was met"},
-      {"/tests/nu_p", Kind::F64, Dim::TC, "cycles", "criterion (b) p <= ratio p0: N_U_p when met, cycles run when censored"},
-      {"/tests/nu_p_met", Kind::I8, Dim::TC, "-", "1 when criterion (b) was met"},
-      {"/tests/nu_strain", Kind::F64, Dim::TC, "cycles", "criterion (a') of stress control: double-amplitude strain"},
-      {"/tests/nu_strain_met", Kind::I8, Dim::TC, "-", "1 when criterion (a') was met"},
-      {"/tests/outcome", Kind::I8, Dim::TC, "-", "0 pending, 1 liquefied, 2 censored, 3 failed (written last)"},
-      {"/tests/control", Kind::I8, Dim::TC, "-", "0 strain control, 1 stress control"},
-      {"/tests/csr", Kind::F64, Dim::TC, "-", "CSR = q_max,1/sigma0"},
-      {"/tests/csa", Kind::F64, Dim::TC, "-", "half the first cycle's double-amplitude axial strain"},
-      {"/tests/p0", Kind::F64, Dim::TC, "Pa", "mean stress at the start of the test"},
-      {"/tests/void_ratio", Kind::F64, Dim::TC, "-", "void ratio of the test (constant volume)"},
-      {"/tests/inertial_number", Kind::F64, Dim::TC, "-", "inertial number at p0 and the peak strain rate"},
-      {"/tests/inertial_number_max", Kind::F64, Dim::TC, "-", "largest inertial number before criterion (b)"},
-      {"/tests/volume_drift", Kind::F64, Dim::TC, "-", "|V/V0 - 1| at the end"},
-      {"/tests/steps", Kind::U64, Dim::TC, "steps", "DEM steps of the test"},
-      {"/tests/wall_seconds", Kind::F64, Dim::TC, "s", "wall time of the test"},
-      {"/tests/stop_reason", Kind::I8, Dim::TC, "-", "0 none, 1 both criteria, 2 after first criterion, 3 cycle cap, 4 other"},
-      {"/tests/cycles_run", Kind::I32, Dim::TC, "cycles", "completed cycles recorded in /cycles"},
-      {"/tests/warnings", Kind::I32, Dim::TC, "-", "number of warnings of the test"},
-      {"/tests/failure", Kind::Str, Dim::TC, "-", "why the test failed (empty unless failed)"},
-      {"/tests/warning", Kind::Str, Dim::TC, "-", "the test's first warning"},
-      // The cycles.
-      {"/cycles/q_max", Kind::F64, Dim::TCK, "Pa", "compression peak of the deviator stress in each cycle"},
-      {"/cycles/q_min", Kind::F64, Dim::TCK, "Pa", "extension peak of the deviator stress"},
-      {"/cycles/p_at_qmax", Kind::F64, Dim::TCK, "Pa", "mean stress at q_max"},
-      {"/cycles/p_at_qmin", Kind::F64, Dim::TCK, "Pa", "mean stress at q_min"},
-      {"/cycles/p_end", Kind::F64, Dim::TCK, "Pa", "mean stress at the end of the cycle"},
-      {"/cycles/strain_max", Kind::F64, Dim::TCK, "-", "largest axial strain of the cycle (compression positive)"},
-      {"/cycles/strain_min", Kind::F64, Dim::TCK, "-", "smallest axial strain of the cycle"},
-      {"/cycles/delta", Kind::F64, Dim::TCK, "-", "delta_N = q_max,N/q_max,1"},
-      // The run.
-      {"/run/ranks", Kind::I32, Dim::One, "-", "MPI ranks of the latest run"},
-  };
+  static const std::vector<Def> defs = [] {
+    std::vector<Def> v = {
+        // The plan.
+        {"/plan/cov", Kind::F64, Dim::L, "-", "COV level of the sweep (its seed key; the mean of per-sieve values)"},
+        {"/plan/cov_per_sieve", Kind::F64, Dim::LS, "-", "COV of every sieve at each level"},
+        {"/plan/csa", Kind::F64, Dim::C, "-", "single-amplitude axial strain of each test (0.002 = 0.2 %)"},
+        {"/plan/sieve_size", Kind::F64, Dim::S, "m", "sieve sizes of the material, fine to coarse"},
+        {"/plan/target_percent_finer", Kind::F64, Dim::S, "%", "the material's target percent finer by mass"},
+        // The task table: its state, and the plan's columns.
+        {"/tasks/status", Kind::I8, Dim::T, "-", "0 pending, 1 done, 2 failed (written last)"},
+        {"/tasks/reason", Kind::Text, Dim::T, "-", "why the task failed (empty unless failed)"},
+        {"/tasks/cov_index", Kind::I64, Dim::T, "-", "index of the COV level in /plan/cov"},
+        {"/tasks/realization", Kind::I64, Dim::T, "-", "0-based realization within its COV level"},
+        {"/tasks/cov", Kind::F64, Dim::T, "-", "the COV level's value"},
+        {"/tasks/seed_psd", Kind::U64, Dim::T, "-", "seed of the stream 'psd' (core/README.md §6)"},
+        {"/tasks/seed_radii", Kind::U64, Dim::T, "-", "seed of the stream 'radii'"},
+        {"/tasks/seed_placement", Kind::U64, Dim::T, "-", "seed of the stream 'placement'"},
+        {"/tasks/expected_cost", Kind::F64, Dim::T, "particle-steps", "the plan's rough cost, for scheduling"},
+    };
+    const Def checksum = {"/tasks/checksum", Kind::U32, Dim::TD, "-", "CRC-32 (zlib) of the task's row of each dataset named in attribute datasets; written just before the status"};
+    // The record's fields; the checksum table closes the /tasks group, where every store has it.
+    for (const RecordField& f : recordFields()) {
+      if (std::string_view(f.path).rfind("/tasks/", 0) != 0 && std::string_view(v.back().path).rfind("/tasks/", 0) == 0)
+        v.push_back(checksum);
+      v.push_back({f.path, f.type, dimOf(f.shape), f.units, f.description, &f});
+    }
+    v.push_back({"/run/ranks", Kind::I32, Dim::One, "-", "MPI ranks of the latest run"});
+    return v;
+  }();
   return defs;
 }
 
@@ -216,7 +160,7 @@ h5::Id fileType(Kind k) {
     case Kind::U32: return h5::type(H5Tcopy(H5T_STD_U32LE));
     case Kind::I8: return h5::type(H5Tcopy(H5T_STD_I8LE));
     case Kind::U8: return h5::type(H5Tcopy(H5T_STD_U8LE));
-    case Kind::Str: return h5::fixedString(kStoreReasonLength);
+    case Kind::Text: return h5::fixedString(kStoreReasonLength);
   }
   return {};
 }
@@ -230,7 +174,7 @@ hid_t memType(Kind k) {
     case Kind::U32: return H5T_NATIVE_UINT32;
     case Kind::I8: return H5T_NATIVE_INT8;
     case Kind::U8: return H5T_NATIVE_UINT8;
-    case Kind::Str: return H5I_INVALID_HID;  // the file type itself
+    case Kind::Text: return H5I_INVALID_HID;  // the file type itself
   }
   return H5I_INVALID_HID;
 }
@@ -240,7 +184,7 @@ std::size_t elementSize(Kind k) {
     case Kind::F64: case Kind::I64: case Kind::U64: return 8;
     case Kind::I32: case Kind::U32: return 4;
     case Kind::I8: case Kind::U8: return 1;
-    case Kind::Str: return kStoreReasonLength;
+    case Kind::Text: return kStoreReasonLength;
   }
   return 1;
 }
@@ -298,6 +242,44 @@ std::vector<char> packStrings(const std::vector<std::string>& v) {
   return buf;
 }
 
+// One row of a dataset in memory, in its file type, every cell at its unwritten value (NaN, 0, "").
+class Cells {
+ public:
+  Cells(Kind kind, std::size_t n) : kind_(kind), bytes_(n * elementSize(kind), 0) {
+    if (kind == Kind::F64)
+      for (std::size_t i = 0; i < n; ++i) set(i, kNaN);
+  }
+  void set(std::size_t i, const FieldValue& v) {
+    unsigned char* at = bytes_.data() + i * elementSize(kind_);
+    if (kind_ == Kind::Text) {
+      const std::string text = truncateUtf8(std::get<std::string>(v), kStoreReasonLength);
+      std::memset(at, 0, kStoreReasonLength);
+      std::memcpy(at, text.data(), text.size());
+      return;
+    }
+    const double x = std::get<double>(v);
+    switch (kind_) {
+      case Kind::F64: return store(at, x);
+      case Kind::I64: return store(at, static_cast<std::int64_t>(x));
+      case Kind::U64: return store(at, static_cast<std::uint64_t>(x));
+      case Kind::I32: return store(at, static_cast<std::int32_t>(x));
+      case Kind::U32: return store(at, static_cast<std::uint32_t>(x));
+      case Kind::I8: return store(at, static_cast<std::int8_t>(x));
+      case Kind::U8: return store(at, static_cast<std::uint8_t>(x));
+      case Kind::Text: return;
+    }
+  }
+  const void* data() const { return bytes_.data(); }
+
+ private:
+  template <class T>
+  static void store(unsigned char* at, T v) {
+    std::memcpy(at, &v, sizeof v);
+  }
+  Kind kind_;
+  std::vector<unsigned char> bytes_;
+};
+
 h5::Id openGroupOrCreate(hid_t file, const std::string& name) {
   if (H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0)
     return h5::group(h5::check(H5Gopen2(file, name.c_str(), H5P_DEFAULT), "open group " + name));
@@ -334,7 +316,7 @@ void createDataset(hid_t file, const Def& d, const StoreLayout& layout) {
 void writeWhole(hid_t file, const std::string& path, const void* data) {
   const Def& d = def(path);
   const h5::Id ds = h5::dataset(h5::check(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "open " + path));
-  if (d.kind == Kind::Str) {
+  if (d.kind == Kind::Text) {
     const h5::Id t = h5::fixedString(kStoreReasonLength);
     h5::checkStatus(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + path);
   } else {
@@ -597,25 +579,6 @@ TestOutcome testOutcome(const TestRecord& test, NuCriterion criterion) {
   if (r.control == CyclicControl::Stress) met = r.byStrain.met;
   else met = criterion == NuCriterion::PressureRatio ? r.byPressure.met : r.byDegradation.met;
   return met ? TestOutcome::Liquefied : TestOutcome::Censored;
-}
-
-StopReason stopReasonCode(const std::string& reason) {
-  if (reason.empty()) return StopReason::None;
-  if (reason == "both criteria") return StopReason::BothCriteria;
-  if (reason == "after first criterion") return StopReason::AfterFirstCriterion;
-  if (reason == "cycle cap") return StopReason::CycleCap;
-  return StopReason::Other;
-}
-
-std::string stopReasonText(StopReason code) {
-  switch (code) {
-    case StopReason::None: return "";
-    case StopReason::BothCriteria: return "both criteria";
-    case StopReason::AfterFirstCriterion: return "after first criterion";
-    case StopReason::CycleCap: return "cycle cap";
-    case StopReason::Other: return "other";
-  }
-  return "other";
 }
 
 StoreRunLock::StoreRunLock(const std::string& storePath, double waitSeconds) {
@@ -890,7 +853,7 @@ struct StoreWriter::Impl {
     const h5::Id mspace = h5::space(h5::check(H5Screate_simple(1, &n, nullptr), "create a memory dataspace"));
     h5::Id strType;
     hid_t mtype = memType(d.kind);
-    if (d.kind == Kind::Str) {
+    if (d.kind == Kind::Text) {
       strType = h5::fixedString(kStoreReasonLength);
       mtype = strType.get();
     }
@@ -976,146 +939,68 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
   m.put1("/tasks/status", t, static_cast<std::int8_t>(TaskStatus::Pending));
   std::fill(m.summed.begin(), m.summed.end(), false);
 
-  // The task's own rows.
-  m.put1("/tasks/wall_seconds", t, r.wallSeconds);
-  m.put1("/tasks/steps", t, static_cast<std::uint64_t>(r.steps));
+  // The record's rows, field by field (core/RecordSchema.h). Tests not run keep their unwritten cells
+  // (NaN, 0), and fail with the task.
   const std::size_t testsRun = std::min(r.tests.size(), C);
-  m.put1("/tasks/tests_run", t, static_cast<std::int32_t>(testsRun));
-  if (L.parameters > 0 && r.parameters.size() == L.parameters) m.put("/tasks/parameters", t, r.parameters);
-
-  // The sample.
-  m.put1("/sample/particles", t, static_cast<std::int64_t>(r.particles));
-  m.put1("/sample/scale_factor", t, r.scaleFactor);
-  m.put1("/sample/cloud_edge", t, r.cloudEdge);
-  m.put("/sample/target_percent_finer", t, padded(r.targetPercentFiner, S));
-  m.put("/sample/percent_finer_mass", t, padded(r.byMass.percentFiner, S));
-  m.put("/sample/percent_finer_number", t, padded(r.byNumber.percentFiner, S));
-  const auto grading = [&](const GradingStatistics& g, const std::string& suffix) {
-    m.put1("/sample/d10_" + suffix, t, g.d10);
-    m.put1("/sample/d30_" + suffix, t, g.d30);
-    m.put1("/sample/d50_" + suffix, t, g.d50);
-    m.put1("/sample/d60_" + suffix, t, g.d60);
-    m.put1("/sample/cu_" + suffix, t, g.cu);
-    m.put1("/sample/cc_" + suffix, t, g.cc);
-    m.put1("/sample/fines_" + suffix, t, g.fines);
-  };
-  grading(r.byMass, "mass");
-  grading(r.byNumber, "number");
-  std::vector<std::uint8_t> flags(S, 0);
-  for (std::size_t i : r.repairs.clampedBelow) if (i < S) flags[i] |= 1;
-  for (std::size_t i : r.repairs.clampedAbove) if (i < S) flags[i] |= 2;
-  for (std::size_t i : r.repairs.raised) if (i < S) flags[i] |= 4;
-  m.put("/sample/repair_flags", t, flags);
-  m.put1("/sample/repairs_clamped_below", t, static_cast<std::int32_t>(r.repairs.clampedBelow.size()));
-  m.put1("/sample/repairs_clamped_above", t, static_cast<std::int32_t>(r.repairs.clampedAbove.size()));
-  m.put1("/sample/repairs_raised", t, static_cast<std::int32_t>(r.repairs.raised.size()));
-
-  // The consolidation.
-  const ConsolidationResult& c = r.consolidation;
-  m.put1("/consolidation/void_ratio", t, c.voidRatio);
-  m.put1("/consolidation/pressure", t, c.pressure);
-  m.put1("/consolidation/friction_at_target_deg", t, c.frictionAtTargetDeg);
-  m.put1("/consolidation/void_ratio_initial", t, c.voidRatioInitial);
-  m.put1("/consolidation/unbalanced", t, c.unbalanced);
-  m.put1("/consolidation/friction_steps", t, static_cast<std::int32_t>(c.frictionSteps));
-  m.put1("/consolidation/re_servoed", t, static_cast<std::int8_t>(c.reServoed ? 1 : 0));
-  m.put1("/consolidation/steps", t, static_cast<std::uint64_t>(c.steps));
-  m.put1("/consolidation/coordination", t, c.coordination);
-  m.put1("/consolidation/void_ratio_before", t, c.voidRatioBefore);
-  m.put1("/consolidation/pressure_before", t, c.pressureBefore);
-  m.put1("/consolidation/coordination_before", t, c.coordinationBefore);
-  m.put1("/consolidation/as_is", t, static_cast<std::int8_t>(c.asIs ? 1 : 0));
-
-  // The tests, [C], and their cycles, [C][K]; tests not run keep NaN, and fail with the task.
-  std::vector<double> amplitude(C, kNaN), frequency(C, kNaN), density(C, kNaN), nu(C, kNaN), nuP(C, kNaN),
-      nuS(C, kNaN), csr(C, kNaN), csa(C, kNaN), p0(C, kNaN), e(C, kNaN), in(C, kNaN), inMax(C, kNaN),
-      drift(C, kNaN), wall(C, kNaN);
-  std::vector<std::int8_t> nuMet(C, 0), nuPMet(C, 0), nuSMet(C, 0), outcome(C, 0), control(C, 0), stop(C, 0);
-  std::vector<std::int32_t> cyclesRun(C, 0), warnings(C, 0);
-  std::vector<std::uint64_t> steps(C, 0);
-  std::vector<std::string> failure(C), warning(C);
-  std::vector<double> qMax(C * K, kNaN), qMin(C * K, kNaN), pQMax(C * K, kNaN), pQMin(C * K, kNaN),
-      pEnd(C * K, kNaN), sMax(C * K, kNaN), sMin(C * K, kNaN), delta(C * K, kNaN);
+  std::vector<std::size_t> cyclesRun(testsRun);
+  for (std::size_t j = 0; j < testsRun; ++j) cyclesRun[j] = std::min(r.tests[j].result.cycles.size(), K);
   const std::string notRun = r.failure.empty() ? "not run" : "not run: the realization failed";
-  for (std::size_t j = 0; j < C; ++j) {
-    if (j >= testsRun) {
-      outcome[j] = static_cast<std::int8_t>(status == TaskStatus::Pending ? TestOutcome::Pending : TestOutcome::Failed);
-      if (status != TaskStatus::Pending) failure[j] = notRun;
-      continue;
-    }
-    const TestRecord& tr = r.tests[j];
-    const CyclicTestResult& x = tr.result;
-    amplitude[j] = tr.amplitude;
-    frequency[j] = tr.frequency;
-    density[j] = tr.density;
-    nu[j] = x.byDegradation.cycles;
-    nuMet[j] = x.byDegradation.met;
-    nuP[j] = x.byPressure.cycles;
-    nuPMet[j] = x.byPressure.met;
-    nuS[j] = x.byStrain.cycles;
-    nuSMet[j] = x.byStrain.met;
-    outcome[j] = static_cast<std::int8_t>(testOutcome(tr, criterion));
-    control[j] = x.control == CyclicControl::Stress ? 1 : 0;
-    csr[j] = x.csr;
-    csa[j] = x.csa;
-    p0[j] = x.p0;
-    e[j] = x.voidRatio;
-    in[j] = x.inertialNumber;
-    inMax[j] = x.inertialNumberMax;
-    drift[j] = x.volumeDrift;
-    steps[j] = x.steps;
-    wall[j] = x.wallSeconds;
-    stop[j] = static_cast<std::int8_t>(stopReasonCode(x.stopReason));
-    const std::size_t n = std::min(x.cycles.size(), K);
-    cyclesRun[j] = static_cast<std::int32_t>(n);
-    warnings[j] = static_cast<std::int32_t>(x.warnings.size());
-    failure[j] = tr.failure;
-    if (!x.warnings.empty()) warning[j] = x.warnings.front();
-    for (std::size_t k = 0; k < n; ++k) {
-      const CycleRecord& cr = x.cycles[k];
-      const std::size_t at = j * K + k;
-      qMax[at] = cr.qMax;
-      qMin[at] = cr.qMin;
-      pQMax[at] = cr.pAtQMax;
-      pQMin[at] = cr.pAtQMin;
-      pEnd[at] = cr.pEnd;
-      sMax[at] = cr.strainMax;
-      sMin[at] = cr.strainMin;
-      delta[at] = k < x.delta.size() ? x.delta[k] : kNaN;
+  // The cells the store derives: the counts that size the record, and (written last) the outcome.
+  const auto derivedCell = [&](const std::string& path, std::size_t j) {
+    if (path == "/tasks/tests_run") return static_cast<double>(testsRun);
+    if (path == "/tests/cycles_run") return static_cast<double>(cyclesRun[j]);
+    throw Error(ErrorKind::Runtime, "store: nothing derives " + path);
+  };
+  const auto value = [&](const RecordField& f, std::size_t j, std::size_t k) {
+    return f.get ? f.get(r, j, k) : FieldValue(derivedCell(f.path, j));
+  };
+  for (const RecordField& f : recordFields()) {
+    if (f.path == std::string_view("/tests/outcome")) continue;
+    switch (f.shape) {
+      case FieldShape::Task: {
+        Cells cells(f.type, 1);
+        cells.set(0, value(f, 0, 0));
+        m.writeRow(f.path, t, cells.data());
+        break;
+      }
+      case FieldShape::Sieves: {
+        const std::vector<double> row = f.getRow(r);
+        Cells cells(f.type, S);
+        for (std::size_t s = 0; s < std::min(row.size(), S); ++s) cells.set(s, row[s]);
+        m.writeRow(f.path, t, cells.data());
+        break;
+      }
+      case FieldShape::Parameters: {
+        // A point of another length is not this task's: the cells keep what the plan wrote.
+        const std::vector<double> row = f.getRow(r);
+        if (L.parameters == 0 || row.size() != L.parameters) break;
+        Cells cells(f.type, row.size());
+        for (std::size_t i = 0; i < row.size(); ++i) cells.set(i, row[i]);
+        m.writeRow(f.path, t, cells.data());
+        break;
+      }
+      case FieldShape::Tests: {
+        Cells cells(f.type, C);
+        for (std::size_t j = 0; j < testsRun; ++j) cells.set(j, value(f, j, 0));
+        if (f.path == std::string_view("/tests/failure") && status != TaskStatus::Pending)
+          for (std::size_t j = testsRun; j < C; ++j) cells.set(j, notRun);
+        m.writeRow(f.path, t, cells.data());
+        break;
+      }
+      case FieldShape::Cycles: {
+        Cells cells(f.type, C * K);
+        for (std::size_t j = 0; j < testsRun; ++j)
+          for (std::size_t k = 0; k < cyclesRun[j]; ++k) cells.set(j * K + k, value(f, j, k));
+        m.writeRow(f.path, t, cells.data());
+        break;
+      }
     }
   }
-  m.put("/tests/amplitude", t, amplitude);
-  m.put("/tests/frequency", t, frequency);
-  m.put("/tests/density", t, density);
-  m.put("/tests/nu", t, nu);
-  m.put("/tests/nu_met", t, nuMet);
-  m.put("/tests/nu_p", t, nuP);
-  m.put("/tests/nu_p_met", t, nuPMet);
-  m.put("/tests/nu_strain", t, nuS);
-  m.put("/tests/nu_strain_met", t, nuSMet);
-  m.put("/tests/control", t, control);
-  m.put("/tests/csr", t, csr);
-  m.put("/tests/csa", t, csa);
-  m.put("/tests/p0", t, p0);
-  m.put("/tests/void_ratio", t, e);
-  m.put("/tests/inertial_number", t, in);
-  m.put("/tests/inertial_number_max", t, inMax);
-  m.put("/tests/volume_drift", t, drift);
-  m.put("/tests/steps", t, steps);
-  m.put("/tests/wall_seconds", t, wall);
-  m.put("/tests/stop_reason", t, stop);
-  m.put("/tests/cycles_run", t, cyclesRun);
-  m.put("/tests/warnings", t, warnings);
-  m.put("/tests/failure", t, packStrings(failure));
-  m.put("/tests/warning", t, packStrings(warning));
-  m.put("/cycles/q_max", t, qMax);
-  m.put("/cycles/q_min", t, qMin);
-  m.put("/cycles/p_at_qmax", t, pQMax);
-  m.put("/cycles/p_at_qmin", t, pQMin);
-  m.put("/cycles/p_end", t, pEnd);
-  m.put("/cycles/strain_max", t, sMax);
-  m.put("/cycles/strain_min", t, sMin);
-  m.put("/cycles/delta", t, delta);
+  std::vector<std::int8_t> outcome(C, 0);
+  for (std::size_t j = 0; j < C; ++j)
+    outcome[j] = static_cast<std::int8_t>(j < testsRun ? testOutcome(r.tests[j], criterion)
+                                          : status == TaskStatus::Pending ? TestOutcome::Pending
+                                                                          : TestOutcome::Failed);
 
   if (afterResults) afterResults();
 
@@ -1278,101 +1163,42 @@ RealizationResult StoreReader::realization(std::size_t t) const {
     return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from),
                                v.begin() + static_cast<std::ptrdiff_t>(from + n));
   };
-  const auto curve = [&](const char* name) {
-    std::vector<double> v = row(name, t * S, S);
-    if (std::all_of(v.begin(), v.end(), [](double x) { return std::isnan(x); })) v.clear();
-    return v;
-  };
   RealizationResult r;
   r.covIndex = static_cast<std::size_t>(at("/tasks/cov_index", t));
   r.realization = static_cast<std::int64_t>(at("/tasks/realization", t));
   r.cov = at("/tasks/cov", t);
-  if (L.parameters > 0) {
-    r.parameters = row("/tasks/parameters", t * L.parameters, L.parameters);
-    if (std::any_of(r.parameters.begin(), r.parameters.end(), [](double x) { return std::isnan(x); })) r.parameters.clear();
-  }
   r.failure = static_cast<TaskStatus>(static_cast<int>(at("/tasks/status", t))) == TaskStatus::Failed
                   ? m.str("/tasks/reason").at(t)
                   : std::string();
-  r.wallSeconds = at("/tasks/wall_seconds", t);
-  r.steps = static_cast<std::uint64_t>(at("/tasks/steps", t));
-  r.particles = static_cast<std::size_t>(at("/sample/particles", t));
-  r.scaleFactor = at("/sample/scale_factor", t);
-  r.cloudEdge = at("/sample/cloud_edge", t);
-  r.targetPercentFiner = curve("/sample/target_percent_finer");
-  const auto grading = [&](GradingStatistics& g, const std::string& suffix) {
-    g.percentFiner = curve(suffix == "mass" ? "/sample/percent_finer_mass" : "/sample/percent_finer_number");
-    g.d10 = at(("/sample/d10_" + suffix).c_str(), t);
-    g.d30 = at(("/sample/d30_" + suffix).c_str(), t);
-    g.d50 = at(("/sample/d50_" + suffix).c_str(), t);
-    g.d60 = at(("/sample/d60_" + suffix).c_str(), t);
-    g.cu = at(("/sample/cu_" + suffix).c_str(), t);
-    g.cc = at(("/sample/cc_" + suffix).c_str(), t);
-    g.fines = at(("/sample/fines_" + suffix).c_str(), t);
+  // The record, field by field (core/RecordSchema.h), once the counts have sized it.
+  r.tests.resize(std::min(C, static_cast<std::size_t>(at("/tasks/tests_run", t))));
+  for (std::size_t j = 0; j < r.tests.size(); ++j)
+    r.tests[j].result.cycles.resize(std::min(K, static_cast<std::size_t>(at("/tests/cycles_run", t * C + j))));
+  const auto cell = [&](const RecordField& f, std::size_t i) -> FieldValue {
+    if (f.type == FieldType::Text) return m.str(f.path).at(i);
+    return at(f.path, i);
   };
-  grading(r.byMass, "mass");
-  grading(r.byNumber, "number");
-  for (std::size_t s = 0; s < S; ++s) {
-    const auto f = static_cast<unsigned>(at("/sample/repair_flags", t * S + s));
-    if (f & 1) r.repairs.clampedBelow.push_back(s);
-    if (f & 2) r.repairs.clampedAbove.push_back(s);
-    if (f & 4) r.repairs.raised.push_back(s);
-  }
-  ConsolidationResult& c = r.consolidation;
-  c.voidRatio = at("/consolidation/void_ratio", t);
-  c.pressure = at("/consolidation/pressure", t);
-  c.frictionAtTargetDeg = at("/consolidation/friction_at_target_deg", t);
-  c.voidRatioInitial = at("/consolidation/void_ratio_initial", t);
-  c.unbalanced = at("/consolidation/unbalanced", t);
-  c.frictionSteps = static_cast<int>(at("/consolidation/friction_steps", t));
-  c.reServoed = at("/consolidation/re_servoed", t) != 0;
-  c.steps = static_cast<std::uint64_t>(at("/consolidation/steps", t));
-  c.coordination = at("/consolidation/coordination", t);
-  c.voidRatioBefore = at("/consolidation/void_ratio_before", t);
-  c.pressureBefore = at("/consolidation/pressure_before", t);
-  c.coordinationBefore = at("/consolidation/coordination_before", t);
-  c.asIs = at("/consolidation/as_is", t) == 1;
-
-  const auto testsRun = std::min(C, static_cast<std::size_t>(at("/tasks/tests_run", t)));
-  for (std::size_t j = 0; j < testsRun; ++j) {
-    const std::size_t i = t * C + j;
-    TestRecord tr;
-    tr.amplitude = at("/tests/amplitude", i);
-    tr.frequency = at("/tests/frequency", i);
-    tr.density = at("/tests/density", i);
-    tr.failure = m.str("/tests/failure").at(i);
-    CyclicTestResult& x = tr.result;
-    x.byDegradation = {at("/tests/nu_met", i) != 0, at("/tests/nu", i)};
-    x.byPressure = {at("/tests/nu_p_met", i) != 0, at("/tests/nu_p", i)};
-    x.byStrain = {at("/tests/nu_strain_met", i) != 0, at("/tests/nu_strain", i)};
-    x.control = at("/tests/control", i) != 0 ? CyclicControl::Stress : CyclicControl::Strain;
-    x.csr = at("/tests/csr", i);
-    x.csa = at("/tests/csa", i);
-    x.p0 = at("/tests/p0", i);
-    x.voidRatio = at("/tests/void_ratio", i);
-    x.inertialNumber = at("/tests/inertial_number", i);
-    x.inertialNumberMax = at("/tests/inertial_number_max", i);
-    x.volumeDrift = at("/tests/volume_drift", i);
-    x.steps = static_cast<std::uint64_t>(at("/tests/steps", i));
-    x.wallSeconds = at("/tests/wall_seconds", i);
-    x.stopReason = stopReasonText(static_cast<StopReason>(static_cast<int>(at("/tests/stop_reason", i))));
-    const std::string w = m.str("/tests/warning").at(i);
-    if (!w.empty()) x.warnings.push_back(w);
-    const auto n = std::min(K, static_cast<std::size_t>(at("/tests/cycles_run", i)));
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t ik = i * K + k;
-      CycleRecord cr;
-      cr.qMax = at("/cycles/q_max", ik);
-      cr.qMin = at("/cycles/q_min", ik);
-      cr.pAtQMax = at("/cycles/p_at_qmax", ik);
-      cr.pAtQMin = at("/cycles/p_at_qmin", ik);
-      cr.pEnd = at("/cycles/p_end", ik);
-      cr.strainMax = at("/cycles/strain_max", ik);
-      cr.strainMin = at("/cycles/strain_min", ik);
-      x.cycles.push_back(cr);
-      x.delta.push_back(at("/cycles/delta", ik));
+  for (const RecordField& f : recordFields()) {
+    if (f.setRow) {
+      const std::size_t width = f.shape == FieldShape::Parameters ? L.parameters : S;
+      if (width == 0) continue;
+      const std::vector<double> v = row(f.path, t * width, width);
+      const auto nan = [](double x) { return std::isnan(x); };
+      // Unwritten: a point that only its task's run knows (one NaN: not the whole point), a curve of a
+      // task not run (all NaN: a curve may be shorter than the sieves).
+      const bool none = f.shape == FieldShape::Parameters ? std::any_of(v.begin(), v.end(), nan)
+                                                          : std::all_of(v.begin(), v.end(), nan);
+      if (!none) f.setRow(r, v);
+      continue;
     }
-    r.tests.push_back(std::move(tr));
+    if (!f.set) continue;
+    if (f.shape == FieldShape::Task) f.set(r, 0, 0, cell(f, t));
+    for (std::size_t j = 0; j < r.tests.size(); ++j) {
+      const std::size_t i = t * C + j;
+      if (f.shape == FieldShape::Tests) f.set(r, j, 0, cell(f, i));
+      if (f.shape == FieldShape::Cycles)
+        for (std::size_t k = 0; k < r.tests[j].result.cycles.size(); ++k) f.set(r, j, k, cell(f, i * K + k));
+    }
   }
   return r;
 }

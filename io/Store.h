@@ -31,8 +31,10 @@
 //   /tasks/checksum [T,D] uint32: CRC-32 (zlib's) of the task's row of each of the D datasets a task
 //          writes (attribute `datasets`: their paths, in column order), written with the status, just
 //          before it; the plan's datasets, written at creation, carry their whole CRC-32 as attribute `crc32`
-// Every dataset has the attributes `units` and `description`. HDF5 checksums the metadata itself
-// (superblock, object headers, attributes: the 1.8 format bounds); the CRCs cover the raw data.
+// What a task writes besides its status, reason and checksums are the record's fields
+// (core/RecordSchema.h), in the table's order. Every dataset has the attributes `units` and
+// `description`. HDF5 checksums the metadata itself (superblock, object headers, attributes: the 1.8
+// format bounds); the CRCs cover the raw data.
 //
 // Writing (StoreWriter): each rank writes only its own tasks' rows, independently; a task's rows are
 // at a fixed slot, so writes are idempotent and a resume never duplicates a row. Each test's outcome
@@ -46,6 +48,7 @@
 
 #include "Campaign.h"
 #include "RealizationResult.h"
+#include "RecordSchema.h"
 
 namespace sgf {
 
@@ -57,7 +60,6 @@ inline constexpr std::size_t kStoreReasonLength = 256;  // bytes of every fixed-
 
 enum class TaskStatus : std::int8_t { Pending = 0, Done = 1, Failed = 2 };
 enum class TestOutcome : std::int8_t { Pending = 0, Liquefied = 1, Censored = 2, Failed = 3 };
-enum class StopReason : std::int8_t { None = 0, BothCriteria = 1, AfterFirstCriterion = 2, CycleCap = 3, Other = 4 };
 
 const char* toString(TaskStatus s);
 const char* toString(TestOutcome o);
@@ -65,8 +67,6 @@ const char* toString(TestOutcome o);
 /// Liquefied when the criterion that defines N_U (the campaign's choice; (a') under stress control)
 /// is met, censored when not, failed when the test carries a failure.
 TestOutcome testOutcome(const TestRecord& test, NuCriterion criterion);
-StopReason stopReasonCode(const std::string& reason);
-std::string stopReasonText(StopReason code);
 
 struct StoreLayout {
   std::size_t tasks = 0, csaCount = 0, cycleCap = 0, sieveCount = 0, covLevels = 0;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "Campaign.h"
 #include "CampaignStoreCheck.h"
@@ -18,6 +19,7 @@
 #include "FakeTask.h"
 #include "FarmTestSupport.h"
 #include "Plan.h"
+#include "RecordSchema.h"
 #include "Store.h"
 
 namespace sgf {
@@ -240,6 +242,90 @@ TEST(Store, ReaderRefusesWhatIsNoStore) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::BadInput);
   }
+}
+
+// Every record field's dataset carries the table's units and description, and /tasks/checksum names
+// the columns of every schema-3 store so far, in their order: a change here is a new schema version.
+TEST(Store, ItsDatasetsAreTheRecordTableAndItsChecksumColumnsKeepTheirOrder) {
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  const hid_t file = H5Fopen(f.spec.storePath.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const auto text = [](hid_t object, const char* name) {
+    const hid_t a = H5Aopen(object, name, H5P_DEFAULT);
+    const hid_t t = H5Aget_type(a);
+    std::string v(H5Tget_size(t), '\0');
+    H5Aread(a, t, v.data());
+    H5Tclose(t);
+    H5Aclose(a);
+    return std::string(v.c_str());
+  };
+  for (const RecordField& field : recordFields()) {
+    const hid_t d = H5Dopen2(file, field.path, H5P_DEFAULT);
+    ASSERT_GE(d, 0) << field.path;
+    EXPECT_EQ(text(d, "units"), field.units) << field.path;
+    EXPECT_EQ(text(d, "description"), field.description) << field.path;
+    H5Dclose(d);
+  }
+  const hid_t d = H5Dopen2(file, "/tests/nu", H5P_DEFAULT);
+  EXPECT_EQ(text(d, "units"), "cycles");
+  EXPECT_EQ(text(d, "description"), "criterion (a) delta_N <= delta_f: N_U when met, cycles run when censored");
+  H5Dclose(d);
+  const hid_t c = H5Dopen2(file, "/tasks/checksum", H5P_DEFAULT);
+  EXPECT_EQ(text(c, "datasets"),
+            "/tasks/status,/tasks/reason,/tasks/wall_seconds,/tasks/steps,/tasks/tests_run,/tasks/parameters,"
+            "/sample/particles,/sample/scale_factor,/sample/cloud_edge,/sample/target_percent_finer,"
+            "/sample/percent_finer_mass,/sample/percent_finer_number,/sample/d10_mass,/sample/d30_mass,"
+            "/sample/d50_mass,/sample/d60_mass,/sample/cu_mass,/sample/cc_mass,/sample/fines_mass,/sample/d10_number,"
+            "/sample/d30_number,/sample/d50_number,/sample/d60_number,/sample/cu_number,/sample/cc_number,"
+            "/sample/fines_number,/sample/repair_flags,/sample/repairs_clamped_below,/sample/repairs_clamped_above,"
+            "/sample/repairs_raised,/consolidation/void_ratio,/consolidation/pressure,"
+            "/consolidation/friction_at_target_deg,/consolidation/void_ratio_initial,/consolidation/unbalanced,"
+            "/consolidation/friction_steps,/consolidation/re_servoed,/consolidation/steps,/consolidation/coordination,"
+            "/consolidation/void_ratio_before,/consolidation/pressure_before,/consolidation/coordination_before,"
+            "/consolidation/as_is,/tests/amplitude,/tests/frequency,/tests/density,/tests/nu,/tests/nu_met,"
+            "/tests/nu_p,/tests/nu_p_met,/tests/nu_strain,/tests/nu_strain_met,/tests/outcome,/tests/control,"
+            "/tests/csr,/tests/csa,/tests/p0,/tests/void_ratio,/tests/inertial_number,/tests/inertial_number_max,"
+            "/tests/volume_drift,/tests/steps,/tests/wall_seconds,/tests/stop_reason,/tests/cycles_run,"
+            "/tests/warnings,/tests/failure,/tests/warning,/cycles/q_max,/cycles/q_min,/cycles/p_at_qmax,"
+            "/cycles/p_at_qmin,/cycles/p_end,/cycles/strain_max,/cycles/strain_min,/cycles/delta");
+  H5Dclose(c);
+  H5Fclose(file);
+}
+
+// A checkpoint keeps the whole record, also what the store keeps only in part (every warning, the stop
+// reason's text, the repair lists) or not at all (the history, whether a restabilisation settled).
+TEST(Checkpoint, ARecordRoundTripsWholeThroughTheTable) {
+  Fixture f;
+  RealizationResult a = test::fakeResult(f.spec, f.plan.tasks[7].key, test::FakeConfig{});
+  ASSERT_EQ(a.tests.size(), 2u);
+  a.failure = "a reason";
+  a.parameters = {1.5, -2.25};
+  a.repairs = {{0, 3}, {19}, {4, 5, 6}};
+  a.consolidation.settled = false;
+  a.consolidation.asIs = true;
+  a.consolidation.frictionSteps = 7;
+  a.steps = (1ull << 52) + 3;
+  a.tests[0].result.stopReason = "a stop the store codes as other";
+  a.tests[0].result.warnings = {"first", "second"};
+  a.tests[0].result.history = {{0.5, 1e-3, 2e3, 1e5, 4.5}, {1.0, -1e-3, -2e3, 9e4, 4.25}};
+  a.tests[1].result.control = CyclicControl::Stress;
+  a.tests[1].result.byStrain = {true, 3.75};
+  a.tests[1].failure = "diverged";
+  std::stringstream bytes;
+  saveResult(bytes, a);
+  const RealizationResult b = loadResult(bytes);
+  expectSameResult(a, b);
+  EXPECT_EQ(b.parameters, a.parameters);
+  EXPECT_FALSE(b.consolidation.settled);
+  EXPECT_EQ(b.tests[0].result.history.size(), 2u);
+  EXPECT_TRUE(same(b.tests[0].result.history[1].coordination, 4.25));
+  EXPECT_EQ(b.tests[1].result.control, CyclicControl::Stress);
+  EXPECT_TRUE(b.tests[1].result.byStrain.met);
+  EXPECT_TRUE(same(b.tests[1].result.byStrain.cycles, 3.75));
+  std::ostringstream again;
+  saveResult(again, b);
+  EXPECT_EQ(again.str(), bytes.str());
 }
 
 TEST(Checkpoint, AtomicRoundTripGuardedByItsHeader) {
