@@ -10,17 +10,13 @@
 #include "DegradationModel.h"
 #include "Error.h"
 #include "Gnuplot.h"
+#include "NumberText.h"
 
 namespace sgf {
 
 namespace {
 
-std::string num(double x, int digits = 3) {
-  if (!std::isfinite(x)) return "–";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+std::string num(double x, int digits = 3) { return significantOrDash(x, digits); }
 
 std::string range(double lo, double hi, int digits = 3) {
   if (!std::isfinite(lo)) return "–";

@@ -9,6 +9,7 @@
 
 #include "DegradationModel.h"
 #include "Error.h"
+#include "NumberText.h"
 #include "ParticleSizeDistribution.h"
 #include "SampleGenerator.h"
 #include "Store.h"
@@ -309,11 +310,7 @@ double stateCode(TestState s) {
 
 double pValue(const NormalityTest& t) { return t.valid ? t.pValue : kNaN; }
 
-std::string percentName(double csa) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", 100 * csa);
-  return buf;
-}
+std::string percentName(double csa) { return significant(100 * csa, 6); }
 
 void addStatisticsColumns(ResultTable& t, const std::string& prefix, const std::string& unit) {
   for (const char* s : {"mean", "cov", "min", "max", "median", "ci_lo", "ci_hi"})

@@ -14,6 +14,7 @@
 #include "DegradationFit.h"
 #include "Error.h"
 #include "Gnuplot.h"
+#include "NumberText.h"
 #include "Statistics.h"
 #include "Store.h"
 
@@ -89,12 +90,7 @@ Paired paired(const std::vector<double>& a, const std::vector<double>& b) {
   return p;
 }
 
-std::string num(double x, int digits = 3) {
-  if (!std::isfinite(x)) return "–";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+std::string num(double x, int digits = 3) { return significantOrDash(x, digits); }
 
 std::string pct(double x) { return std::isfinite(x) ? num(100 * x, 2) + " %" : "–"; }
 

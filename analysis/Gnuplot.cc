@@ -18,6 +18,7 @@
 
 #include "Error.h"
 #include "Histogram.h"
+#include "NumberText.h"
 
 extern char** environ;
 
@@ -50,12 +51,7 @@ std::string dataString(const std::string& s) {
   return out + "\"";
 }
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string number(double v) { return std::isfinite(v) ? significant(v, 12) : "NaN"; }
 
 void validate(const Plot& plot, const std::string& stem) {
   if (stem.empty()) badInput("writePlot: empty file stem");

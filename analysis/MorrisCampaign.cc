@@ -9,6 +9,7 @@
 
 #include "Error.h"
 #include "Gnuplot.h"
+#include "NumberText.h"
 #include "Store.h"
 
 namespace sgf {
@@ -16,18 +17,9 @@ namespace sgf {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string percentName(double csa) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", 100 * csa);
-  return buf;
-}
+std::string percentName(double csa) { return significant(100 * csa, 6); }
 
-std::string num(double x, int digits = 3) {
-  if (!std::isfinite(x)) return "–";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+std::string num(double x, int digits = 3) { return significantOrDash(x, digits); }
 }  // namespace
 
 MorrisDesign morrisDesignOf(const CampaignSpec& spec) {

@@ -63,6 +63,16 @@ if(NOT nlohmann_json_FOUND)
   sgf_missing("nlohmann-json" "nlohmann-json3-dev")
 endif()
 
+# Messages on stderr (mc/Log.h) and number formatting. Debian's spdlog is built on the system fmt.
+find_package(fmt QUIET CONFIG)
+if(NOT fmt_FOUND)
+  sgf_missing("fmt" "libfmt-dev")
+endif()
+find_package(spdlog QUIET CONFIG)
+if(NOT spdlog_FOUND)
+  sgf_missing("spdlog" "libspdlog-dev")
+endif()
+
 if(SGF_BUILD_TESTS)
   find_package(GTest QUIET)
   if(NOT GTest_FOUND)

@@ -14,6 +14,7 @@ packages=(
   libyaml-cpp-dev
   libcli11-dev
   nlohmann-json3-dev
+  libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
   gnuplot-nox

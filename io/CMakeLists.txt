@@ -3,13 +3,14 @@ add_library(sgf_io STATIC
   Campaign.cc
   CampaignPlan.cc
   CampaignStoreCheck.cc
+  NumberText.cc
   PackingText.cc
   SeismicConfig.cc
   YamlSchema.cc
   YamlTree.cc
 )
 target_include_directories(sgf_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sgf_io PUBLIC sgf_core PRIVATE yaml-cpp sgf_hdf5 nlohmann_json::nlohmann_json)
+target_link_libraries(sgf_io PUBLIC sgf_core PRIVATE yaml-cpp sgf_hdf5 nlohmann_json::nlohmann_json fmt::fmt)
 
 # Built-in materials (`material: {file: ottawa_f65}`): found in the source tree, or, when the binary
 # has moved away from it, in materials/ beside the binary.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "CundallStrack.h"
+#include "NumberText.h"
 #include "RandomStream.h"
 #include "YamlSchema.h"
 
@@ -32,30 +33,10 @@ double meanGrainVolume(const MaterialSpec& m, SizeBasis drawing) {
 }
 
 // "%g" with the exponent written short: 2e7, 1.4e-3.
-std::string num(double x, int digits = 3) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  std::string s = buf;
-  if (const std::size_t e = s.find('e'); e != std::string::npos) {
-    std::string exponent = s.substr(e + 1);
-    const bool negative = exponent[0] == '-';
-    exponent.erase(0, exponent.find_first_not_of("+-0"));
-    s = s.substr(0, e) + "e" + (negative ? "-" : "") + exponent;
-  }
-  return s;
-}
+std::string num(double x, int digits = 3) { return shortExponent(x, digits); }
 
 // Whole counts below a million in full, with thousands separators; larger ones short.
-std::string count(double x) {
-  if (x >= 1e6) return num(x, 2);
-  const std::string digits = std::to_string(std::llround(x));
-  std::string out;
-  for (std::size_t i = 0; i < digits.size(); ++i) {
-    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
-    out += digits[i];
-  }
-  return out;
-}
+std::string count(double x) { return x >= 1e6 ? num(x, 2) : thousands(std::llround(x)); }
 
 std::string duration(double seconds) {
   if (seconds < 120) return num(seconds, 2) + " s";

@@ -1,8 +1,9 @@
 #include "ResultTable.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "NumberText.h"
 
 namespace sgf {
 
@@ -19,15 +20,10 @@ std::string toCsv(const ResultTable& t) {
     out += t.columns[c];
   }
   out += "\n";
-  char buf[64];
   for (const auto& row : t.rows) {
     for (std::size_t c = 0; c < row.size(); ++c) {
-      if (std::isnan(row[c]))
-        std::snprintf(buf, sizeof buf, "nan");
-      else
-        std::snprintf(buf, sizeof buf, "%.10g", row[c]);
       if (c) out += ',';
-      out += buf;
+      out += std::isnan(row[c]) ? "nan" : significant(row[c], 10);
     }
     out += "\n";
   }

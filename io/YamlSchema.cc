@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "Error.h"
+#include "NumberText.h"
 
 namespace sgf::yaml {
 
@@ -97,14 +98,7 @@ std::string formatNumber(double x) {
   if (x == std::floor(x) && std::abs(x) < 1e7) return std::to_string(static_cast<long long>(x));
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  std::string s(buf, r.ptr);
-  if (const std::size_t e = s.find('e'); e != std::string::npos) {
-    std::string exponent = s.substr(e + 1);
-    const bool negative = exponent[0] == '-';
-    exponent.erase(0, exponent.find_first_not_of("+-0"));
-    s = s.substr(0, e) + "e" + (negative ? "-" : "") + exponent;
-  }
-  return s;
+  return withShortExponent(std::string(buf, r.ptr));
 }
 
 std::optional<std::string> nearest(const std::string& word, const std::vector<std::string>& candidates) {

@@ -3,13 +3,14 @@ configure_file(BuildInfo.h.in ${CMAKE_CURRENT_BINARY_DIR}/BuildInfo.h @ONLY)
 
 add_library(sgf_mc STATIC
   BuildInfo.cc
+  Log.cc
   verb_bench.cc
   verb_check.cc
   verb_run.cc
 )
 target_include_directories(sgf_mc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(sgf_mc PUBLIC sgf_io sgf_analysis sgf_core MPI::MPI_CXX CLI11::CLI11
-                      nlohmann_json::nlohmann_json PRIVATE sgf_hdf5 METIS::METIS)
+                      nlohmann_json::nlohmann_json fmt::fmt PRIVATE sgf_hdf5 METIS::METIS spdlog::spdlog)
 
 add_executable(sgf-mc main.cc)
 target_link_libraries(sgf-mc PRIVATE sgf_mc)

@@ -15,6 +15,8 @@
 #include "Error.h"
 #include "Gnuplot.h"
 #include "GaussNewtonCalibration.h"
+#include "Log.h"
+#include "NumberText.h"
 #include "SimplexCalibration.h"
 #include "Store.h"
 
@@ -109,11 +111,7 @@ bool slotComplete(const CampaignSpec& spec, const std::vector<TaskStatus>& statu
   return true;
 }
 
-std::string num(double x, int digits = 4) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+std::string num(double x, int digits = 4) { return significant(x, digits); }
 
 void writeReport(const CampaignSpec& spec, const CalibrationResult& r) {
   namespace fs = std::filesystem;
@@ -275,7 +273,7 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
         nextSlot = std::max(nextSlot, e + 1);
         if (slotComplete(spec, status, e)) cache.insert(point, pointResult(spec, rows, status, e));
       }
-      if (cache.size()) std::cerr << "sgf-mc: calibration resumed: " << cache.size() << " evaluations in the store\n";
+      if (cache.size()) log::info("calibration resumed: {} evaluations in the store", cache.size());
     }
   } catch (...) {
     broadcastStop();  // the other ranks wait for a batch
@@ -303,7 +301,7 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
   };
   const auto observe = [&](const CalibrationEvaluation& e) {
     std::ostringstream o;
-    o << "sgf-mc: evaluation " << e.index << ":";
+    o << "evaluation " << e.index << ":";
     for (std::size_t i = 0; i < np; ++i) o << " " << c.parameters[i].name << " " << num(e.parameters[i]);
     o << " -> N_U";
     for (const TargetResult& t : e.result.targets)
@@ -314,7 +312,7 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
     o << "), CSR";
     for (const TargetResult& t : e.result.targets) o << " " << num(t.csr, 3);
     o << ", objective " << num(e.objective, 3);
-    std::cerr << o.str() << std::endl;
+    log::info("{}", o.str());
   };
   CalibrationResult result;
   try {
@@ -324,7 +322,7 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
     // line would be lost.
     int ranks = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-    std::cerr << "sgf-mc: " << interruptedLine(ranks, "(store " + spec.storePath + ")") << std::endl;
+    log::error("{}", interruptedLine(ranks, "(store " + spec.storePath + ")"));
     broadcastStop();
     return Error::kInterruptedExitCode;
   } catch (...) {

@@ -33,6 +33,7 @@
 #include "CampaignStoreCheck.h"
 #include "Checkpoint.h"
 #include "Error.h"
+#include "Log.h"
 #include "Progress.h"
 #include "Store.h"
 
@@ -288,7 +289,7 @@ class Runner {
     failed_ = true;
     reason_ = why;
   }
-  void warn(const std::string& what) const { std::cerr << "sgf-mc: rank " << rank_ << ": " << what << std::endl; }
+  void warn(const std::string& what) const { log::warn("rank {}: {}", rank_, what); }
   void checkpoint() {
     const auto t0 = Clock::now();
     std::ostringstream out;
@@ -352,10 +353,9 @@ MasterResult runMaster(const CampaignSpec& spec, const FarmPlan& plan, const Far
                   queue.end());
       const TaskKey& k = plan.tasks.at(o.task).key;
       if (options.progress)
-        std::cerr << "sgf-mc: COV level " << spec.sample.cov[k.covIndex].value << " stops at "
-                  << stopping_.stopAt(k.covIndex) << " realizations (standard error of mean N_U <= "
-                  << spec.sample.targetStandardError << "); " << before - queue.size() << " tasks not needed"
-                  << std::endl;
+        log::info("COV level {:g} stops at {} realizations (standard error of mean N_U <= {:g}); {} tasks not needed",
+                  spec.sample.cov[k.covIndex].value, stopping_.stopAt(k.covIndex), spec.sample.targetStandardError,
+                  before - queue.size());
     }
     if (!progress) return;
     if (o.status == TaskStatus::Failed) progress->taskFailed(taskLabel(plan, o.task) + " failed: " + o.reason);
@@ -624,9 +624,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
         return;
       }
       if (reader.info().gitRevision != SGF_GIT_REVISION || reader.info().version != SGF_VERSION)
-        std::cerr << "sgf-mc: warning: the store was created by sgf-mc " << reader.info().version << " (git "
-                  << reader.info().gitRevision << "), this is " << SGF_VERSION << " (git " << SGF_GIT_REVISION
-                  << "): results are bit-identical only on the same binary" << std::endl;
+        log::warn("warning: the store was created by sgf-mc {} (git {}), this is {} (git {}): results are bit-identical "
+                  "only on the same binary", reader.info().version, reader.info().gitRevision, SGF_VERSION, SGF_GIT_REVISION);
     }
     ensureDirectory(ckDir);
   });
@@ -638,8 +637,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
     summary.done = counts[0], summary.failed = counts[1], summary.pending = counts[2];
     summary.wallSeconds = secondsSince(wall0);
     if (rank == 0 && options.progress)
-      std::cerr << "sgf-mc: campaign " << spec.name << ": " << plan.tasks.size() << " tasks; store " << path
-                << " (resumed: " << summary.done << " done, " << summary.failed << " failed, 0 to run)" << std::endl;
+      log::info("campaign {}: {} tasks; store {} (resumed: {} done, {} failed, 0 to run)", spec.name, plan.tasks.size(), path,
+                summary.done, summary.failed);
     return summary;
   }
 
@@ -658,8 +657,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
     if (!damage.empty() && options.progress) {
       std::set<std::size_t> tasks;
       for (const StoreDamage& d : damage) tasks.insert(d.task);
-      std::cerr << "sgf-mc: " << path << ": " << tasks.size() << (tasks.size() == 1 ? " damaged task" : " damaged tasks")
-                << " to recompute, the first: " << describe(damage.front()) << std::endl;
+      log::warn("{}: {} {} to recompute, the first: {}", path, tasks.size(), tasks.size() == 1 ? "damaged task" : "damaged tasks",
+                describe(damage.front()));
     }
     std::vector<bool> toRun(status.size(), false);
     for (std::size_t i = 0; i < status.size(); ++i) {
@@ -675,12 +674,12 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
 
   std::unique_ptr<Progress> progress;
   if (rank == 0 && options.progress) {
-    std::cerr << "sgf-mc: campaign " << spec.name << ": " << plan.tasks.size() << " tasks ("
-              << spec.tests() << " tests) on " << ranks << (ranks == 1 ? " rank" : " ranks") << "; store " << path;
-    if (doneBefore + failedBefore > 0)
-      std::cerr << " (resumed: " << doneBefore << " done, " << failedBefore << " failed, " << queue.size()
-                << " to run)";
-    std::cerr << std::endl;
+    log::info("campaign {}: {} tasks ({} tests) on {} {}; store {}{}", spec.name, plan.tasks.size(), spec.tests(), ranks,
+              ranks == 1 ? "rank" : "ranks", path,
+              doneBefore + failedBefore > 0
+                  ? fmt::format(" (resumed: {} done, {} failed, {} to run)", doneBefore, failedBefore, queue.size())
+                  : "");
+    log::debug("{} tasks queued, longest expected first; checkpoints in {}", queue.size(), ckDir);
     progress = std::make_unique<Progress>(std::cerr, ::isatty(2) != 0, plan.tasks.size(), doneBefore, failedBefore,
                                           options.progressInterval);
   }
@@ -695,8 +694,7 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
     if (rank == 0) master = runMaster(spec, plan, options, runner, std::move(queue), ranks, progress.get(), stopping);
     else runWorker(runner);
   } catch (const std::exception& e) {
-    std::cerr << "sgf-mc: rank " << rank << ": " << e.what() << " (aborting the job; rerun the same command to resume)"
-              << std::endl;
+    log::error("rank {}: {} (aborting the job; rerun the same command to resume)", rank, e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
 
@@ -733,16 +731,12 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0) {
     if (s.interrupted) {
-      std::cerr << "sgf-mc: "
-                << interruptedLine(s.ranks, "(" + std::to_string(s.done) + " done, " + std::to_string(s.failed) +
-                                                " failed, " + std::to_string(s.pending) + " pending; store " +
-                                                spec.storePath + ")")
-                << std::endl;
+      log::error("{}", interruptedLine(s.ranks, "(" + std::to_string(s.done) + " done, " + std::to_string(s.failed) +
+                                                  " failed, " + std::to_string(s.pending) + " pending; store " +
+                                                  spec.storePath + ")"));
     } else {
-      std::cerr << "sgf-mc: campaign " << spec.name << " complete: " << s.done << " done, " << s.failed
-                << " failed (store " << spec.storePath;
-      if (s.failed) std::cerr << "; `sgf-mc status " << spec.storePath << "` lists the failures";
-      std::cerr << ")" << std::endl;
+      log::info("campaign {} complete: {} done, {} failed (store {}{})", spec.name, s.done, s.failed, spec.storePath,
+                s.failed ? "; `sgf-mc status " + spec.storePath + "` lists the failures" : "");
     }
   }
   // No rank leaves before rank 0 has printed: mpirun aborts the others when one exits with 3, and the
@@ -757,14 +751,15 @@ static void reportTaskThreads(const CampaignSpec& spec, const MpiSession& mpi) {
   const CampaignPlan plan = planCampaign(spec);
   if (plan.parts <= 1 || mpi.rank() != (mpi.size() > 1 ? 1 : 0)) return;
   const int threads = std::min(plan.parts, taskThreads(spec)), cpus = cpusAvailable();
-  std::cerr << "sgf-mc: rank " << mpi.rank() << " runs each task on " << threads << " thread" << (threads > 1 ? "s" : "")
-            << " over " << plan.parts << " parts (" << cpus << " CPU" << (cpus > 1 ? "s" : "") << " available to it)";
+  std::string line = fmt::format("rank {} runs each task on {} thread{} over {} parts ({} CPU{} available to it)", mpi.rank(),
+                                 threads, threads > 1 ? "s" : "", plan.parts, cpus, cpus > 1 ? "s" : "");
   if (threads > cpus)
-    std::cerr << "; warning: more threads than CPUs: bind each rank to its cores (mpirun --map-by slot:PE="
-              << threads << ") or lower numerics.threads";
+    line += fmt::format("; warning: more threads than CPUs: bind each rank to its cores (mpirun --map-by slot:PE={}) or "
+                        "lower numerics.threads", threads);
   else if (threads == 1 && spec.numerics.threads == 0)
-    std::cerr << "; give each rank several cores (mpirun --map-by slot:PE=T, sbatch --cpus-per-task=T) to thread them";
-  std::cerr << std::endl;
+    line += "; give each rank several cores (mpirun --map-by slot:PE=T, sbatch --cpus-per-task=T) to thread them";
+  // Rank 1 says it for the workers: rank 0 is the master and runs no task.
+  log::sgfmc.write(threads > cpus ? log::Level::warn : log::Level::info, line, log::From::ThisRank);
 }
 
 int runCampaignCommand(const RunRequest& request, const std::function<TaskFactory()>& makeFactory) {
@@ -791,7 +786,7 @@ int runCampaignCommand(const RunRequest& request, const std::function<TaskFactor
     }
     return code;
   } catch (const Error& e) {
-    if (mpi.rank() == 0) std::cerr << "sgf-mc: " << e.what() << std::endl;
+    if (mpi.rank() == 0) log::error("{}", e.what());
     return e.exitCode();
   }
 }

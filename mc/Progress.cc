@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "Log.h"
+
 namespace sgf {
 
 Progress::Progress(std::ostream& out, bool terminal, std::size_t total, std::size_t done, std::size_t failed,
@@ -45,12 +47,14 @@ void Progress::draw(bool force) {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - lastDraw_).count();
   if (!force && since < (terminal_ ? 0.2 : interval_)) return;
+  if (!log::enabled(log::Level::info)) return;
   lastDraw_ = now;
   if (terminal_) {
+    // Redrawn in place, so without the newline the logger ends each line with.
     out_ << "\r\033[K" << "sgf-mc: " << line() << std::flush;
     drawnInPlace_ = true;
   } else {
-    out_ << "sgf-mc: " << line() << std::endl;
+    log::info("{}", line());
   }
 }
 
@@ -63,8 +67,8 @@ void Progress::taskDone(double) {
 void Progress::taskFailed(const std::string& what) {
   ++failed_;
   ++failedThisRun_;
-  if (drawnInPlace_) out_ << "\r\033[K";
-  out_ << "sgf-mc: " << what << std::endl;
+  if (drawnInPlace_) out_ << "\r\033[K" << std::flush;
+  log::warn("{}", what);
   drawnInPlace_ = false;
   draw(terminal_);
 }
@@ -72,14 +76,9 @@ void Progress::taskFailed(const std::string& what) {
 void Progress::tick() { draw(false); }
 
 void Progress::finish(const std::string& closing) {
-  if (terminal_) {
-    draw(true);
-    out_ << "\n";
-  } else {
-    draw(true);
-  }
-  if (!closing.empty()) out_ << "sgf-mc: " << closing << "\n";
-  out_ << std::flush;
+  draw(true);
+  if (drawnInPlace_) out_ << "\n" << std::flush;
+  if (!closing.empty()) log::info("{}", closing);
   drawnInPlace_ = false;
 }
 

@@ -3,12 +3,12 @@
 #include <mpi.h>
 
 #include <chrono>
-#include <iostream>
 #include <cmath>
 #include <sstream>
 
 #include "BinaryStream.h"
 #include "CampaignPlan.h"
+#include "Log.h"
 #include "Consolidation.h"
 #include "Error.h"
 #include "Interrupt.h"
@@ -40,7 +40,7 @@ std::string taskLabel(const TaskKey& key) {
 ConsolidationOptions interruptible(ConsolidationOptions o, const CampaignSpec& spec, const TaskKey& key) {
   o.stopRequested = interruptPending;
   o.expectedSteps = static_cast<std::uint64_t>(consolidationStepsAt(spec.numerics));
-  o.onSlow = [label = taskLabel(key)](const std::string& what) { std::cerr << "sgf-mc: " << label << ": " << what << std::endl; };
+  o.onSlow = [label = taskLabel(key)](const std::string& what) { log::warn("{}: {}", label, what); };
   return o;
 }
 RestabiliseOptions interruptible(RestabiliseOptions o) {

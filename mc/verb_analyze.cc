@@ -16,12 +16,15 @@
 #include "ConvergenceStudy.h"
 #include "MorrisCampaign.h"
 #include "Error.h"
+#include "Log.h"
 #include "Store.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
 
 namespace {
+
+constexpr log::Channel analyzeLog{"sgf-mc analyze"};
 
 struct Options {
   std::string store, out;
@@ -44,8 +47,8 @@ int analyze(const Options& o) {
     // damaged tasks would look complete).
     if (!reader.damage().empty()) badInput(damageLine(o.store, reader.damage()));
     if (!reader.info().checksummed())
-      std::cerr << "sgf-mc analyze: " << o.store << ": unverified: schema " << reader.info().schemaVersion
-                << " was written before checksums; only the plausibility of its values is checked\n";
+      analyzeLog.warn("{}: unverified: schema {} was written before checksums; only the plausibility of its values is "
+                      "checked", o.store, reader.info().schemaVersion);
     const std::string type = reader.info().campaignType;
     // A design is the campaign's: rebuilt from its stored text (relative paths beside the store).
     const auto storedSpec = [&] {
@@ -84,8 +87,7 @@ int analyze(const Options& o) {
     options.targetStandardError = spec.sample.targetStandardError;
     options.minRealizations = static_cast<std::size_t>(spec.sample.minRealizations);
   } catch (const Error& e) {
-    std::cerr << "sgf-mc analyze: the stored campaign does not parse here (" << e.what()
-              << "); θ is fitted with δ_f = 0.05\n";
+    analyzeLog.warn("the stored campaign does not parse here ({}); θ is fitted with δ_f = 0.05", e.what());
   }
   // The reader is closed before the store is reopened for writing (HDF5 refuses both in one process).
   const CampaignAnalysis a = analyzeCampaign(StoreReader(o.store), options);
@@ -96,7 +98,7 @@ int analyze(const Options& o) {
     where = w.sideFile ? "tables in " + w.path + " (" + w.reason + ")" : "tables in " + w.path + ":/analysis";
   }
   if (!o.quiet) std::cout << reportText(a) << "\n";
-  for (const std::string& n : files.notes) std::cerr << "sgf-mc analyze: " << n << "\n";
+  for (const std::string& n : files.notes) analyzeLog.warn("{}", n);
   std::cout << "report: " << dir << "/report.md (CSV tables, ensemble.csv, plots/)" << (where.empty() ? "" : "; " + where)
             << "\n";
   return 0;
@@ -162,7 +164,7 @@ Action addAnalyzeVerb(CLI::App& app) {
                                    "STORE without .h5, plus -analysis)");
   sub->add_flag("--idriss", o->idriss, "also fit the Idriss exponent t of δ = N^(−t) per test");
   sub->add_flag("--no-store", o->noStore, "leave the store untouched (no /analysis group, no side file)");
-  sub->add_flag("--quiet", o->quiet, "print only where the report went");
+  sub->add_flag("--quiet", o->quiet, "print only where the report went, and only warnings and errors on stderr");
   return [o] { return analyzeLeavingNothingOnFailure(*o); };
 }
 

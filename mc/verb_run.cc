@@ -1,10 +1,10 @@
 // sgf-mc CAMPAIGN.yaml: run or resume a campaign under MPI (mc/Farm.h): validates the campaign on every
 // rank, prints the plan on rank 0, creates or resumes the store and farms the DEM tasks out.
 #include <CLI/CLI.hpp>
-#include <iostream>
 #include <memory>
 
 #include "Farm.h"
+#include "Log.h"
 #include "RealizationRun.h"
 #include "Verbs.h"
 
@@ -26,7 +26,7 @@ Action addRunVerb(CLI::App& app) {
   app.add_flag("!--no-summary", o->summary, "do not end with the N_U table per COV level and CSA");
   return [o] {
     if (o->campaignFile.empty()) {
-      std::cerr << "sgf-mc: no campaign file given (see sgf-mc --help)\n";
+      log::error("no campaign file given (see sgf-mc --help)");
       return 2;
     }
     return runCampaignCommand(*o, [] { return demTaskFactory(); });

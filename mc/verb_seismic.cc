@@ -27,6 +27,7 @@
 #include "MpiSupport.h"
 #include "BinaryStream.h"
 #include "Error.h"
+#include "Log.h"
 #include "SeismicConfig.h"
 #include "SeismicStudy.h"
 #include "Verbs.h"
@@ -132,9 +133,10 @@ std::vector<TaskOutcome> runMaster(const SeismicCase& c, int ranks, std::size_t 
   const auto t0 = std::chrono::steady_clock::now();
   const auto report = [&](std::size_t task, int rank, const TaskOutcome& o) {
     ++done;
-    std::cerr << "sgf-mc: seismic: [" << done << "/" << c.tasks.size() << "] " << c.label(c.tasks[task]) << " on rank "
-              << rank << ": " << (o.ok ? "done" : "FAILED: " + o.failure) << " ("
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s)" << std::endl;
+    log::sgfmc.write(o.ok ? log::Level::info : log::Level::warn,
+                     fmt::format("seismic: [{}/{}] {} on rank {}: {} ({:g} s)", done, c.tasks.size(), c.label(c.tasks[task]),
+                                 rank, o.ok ? "done" : "FAILED: " + o.failure,
+                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
   };
   const auto assignOrStop = [&](int w) {
     if (!queue.empty()) {
@@ -223,7 +225,7 @@ int runSeismic(const SeismicOptions& o) {
       study.emplace(loadSeismicConfig(o.file, lo));
     });
   } catch (const Error& e) {
-    if (mpi.rank() == 0) std::cerr << "sgf-mc: " << e.what() << std::endl;
+    if (mpi.rank() == 0) log::error("{}", e.what());
     return e.exitCode();
   }
   const SeismicCase& c = *study;
@@ -239,7 +241,7 @@ int runSeismic(const SeismicOptions& o) {
     if (mpi.rank() == 0) outcomes = runMaster(c, mpi.size(), o.sliceSamples);
     else runWorker(c, o.sliceSamples);
   } catch (const std::exception& e) {
-    std::cerr << "sgf-mc: rank " << mpi.rank() << ": " << e.what() << " (aborting the job)" << std::endl;
+    log::error("rank {}: {} (aborting the job)", mpi.rank(), e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   int code = 0;
@@ -256,10 +258,10 @@ int runSeismic(const SeismicOptions& o) {
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s on "
                 << mpi.size() << (mpi.size() == 1 ? " rank" : " ranks") << "\n" << std::flush;
     } catch (const Error& e) {
-      std::cerr << "sgf-mc: " << e.what() << std::endl;
+      log::error("{}", e.what());
       code = 1;
     }
-    if (!plotMessage.empty()) std::cerr << "sgf-mc: seismic: " << plotMessage << std::endl;
+    if (!plotMessage.empty()) log::warn("seismic: {}", plotMessage);
     std::size_t failed = 0;
     bool referenceFailed = false;
     for (std::size_t i = 0; i < outcomes.size(); ++i)
@@ -268,8 +270,7 @@ int runSeismic(const SeismicOptions& o) {
         if (c.tasks[i].kind != RunKind::Realization) referenceFailed = true;
       }
     if (failed)
-      std::cerr << "sgf-mc: seismic: " << failed << " of " << outcomes.size()
-                << " runs failed (listed above and in runs.csv)" << std::endl;
+      log::warn("seismic: {} of {} runs failed (listed above and in runs.csv)", failed, outcomes.size());
     if (referenceFailed) code = 1;
   }
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);

@@ -14,6 +14,7 @@
 #include "Campaign.h"
 #include "DegradationFit.h"
 #include "Error.h"
+#include "Log.h"
 #include "Gnuplot.h"
 #include "PackingText.h"
 #include "RealizationRun.h"
@@ -77,7 +78,7 @@ void plot(const std::string& dir, const TestRecord& t, std::size_t index) {
     << "unset multiplot\n";
   g.close();
   const std::string failed = runGnuplotScript(dir, stem + ".gp");
-  if (!failed.empty()) std::cerr << "sgf-mc: " << failed << "\n";
+  if (!failed.empty()) log::warn("{}", failed);
 }
 
 int runTriaxial(const TriaxialOptions& o) {
@@ -107,7 +108,7 @@ int runTriaxial(const TriaxialOptions& o) {
   }
   const RealizationResult& r = task.result();
   if (!r.failure.empty()) {
-    std::cerr << "sgf-mc: triaxial: " << r.failure << "\n";
+    log::error("triaxial: {}", r.failure);
     return 1;
   }
 

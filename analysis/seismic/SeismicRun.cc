@@ -10,6 +10,7 @@
 #include "BinaryStream.h"
 #include "DegradationModel.h"
 #include "Error.h"
+#include "NumberText.h"
 
 namespace sgf {
 
@@ -26,12 +27,7 @@ double everyOther(const Eigen::VectorXd& x, Eigen::Index offset) {
   return m;
 }
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << x;
-  return os.str();
-}
+std::string fmt(double x) { return significant(x, 4); }
 
 }  // namespace
 

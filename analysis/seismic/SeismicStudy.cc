@@ -15,6 +15,7 @@
 #include "Error.h"
 #include "GroundMotion.h"
 #include "MonopileModel.h"
+#include "NumberText.h"
 
 #ifndef SGF_TURBINES_DIR
 #define SGF_TURBINES_DIR ""
@@ -29,12 +30,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kG = 9.80665;
 
-std::string num(double x, int precision = 4) {
-  if (!std::isfinite(x)) return "nan";
-  std::ostringstream os;
-  os << std::setprecision(precision) << x;
-  return os.str();
-}
+std::string num(double x, int precision = 4) { return std::isfinite(x) ? significant(x, precision) : "nan"; }
 
 std::string fixed(double x, int decimals) {
   if (!std::isfinite(x)) return "-";

@@ -23,3 +23,5 @@ add_test(NAME test_io_fuzz_campaigns
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_campaigns.py $<TARGET_FILE:sgf-mc>
                  ${PROJECT_SOURCE_DIR}/jobs/examples 2000)
 set_tests_properties(test_io_fuzz_campaigns PROPERTIES LABELS fuzz TIMEOUT 900)
+
+sgf_unit_test(test_io_number_text SOURCES test_number_text.cc LIBS sgf_io LABELS unit)

@@ -126,3 +126,19 @@ add_test(NAME test_mc_packing_farm
                  ${MPIEXEC_EXECUTABLE})
 set_tests_properties(test_mc_packing_farm PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
                      ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# The logger's rule on the bytes of stderr, alone and on 2 ranks (rank 0 speaks; others only warn and fail).
+add_executable(test_mc_log test_log.cc)
+target_link_libraries(test_mc_log PRIVATE sgf_mc GTest::gtest)
+add_test(NAME test_mc_log COMMAND test_mc_log)
+add_test(NAME test_mc_log_mpi_2 COMMAND ${MPIEXEC_EXECUTABLE} -n 2 --oversubscribe $<TARGET_FILE:test_mc_log>)
+set_tests_properties(test_mc_log PROPERTIES LABELS unit TIMEOUT 120 ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+set_tests_properties(test_mc_log_mpi_2 PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 120
+                     ENVIRONMENT "${SGF_MC_ROOT_ENV};SGF_LOG_TEST_RANKS=2")
+
+# --quiet and --verbose through sgf-mc and sgf-mc-fake.
+add_executable(test_mc_log_levels test_log_levels.cc)
+target_link_libraries(test_mc_log_levels PRIVATE sgf_mc_fake sgf_hdf5 GTest::gtest GTest::gtest_main)
+add_dependencies(test_mc_log_levels sgf-mc sgf-mc-fake)
+gtest_discover_tests(test_mc_log_levels PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
+                     DISCOVERY_TIMEOUT 30)

@@ -3,6 +3,7 @@
 //   sgf-mc-fake CAMPAIGN.yaml [--output PATH] [--retry-failed] [--slice-steps N]
 //               [--fake-steps N] [--fake-throw I,J] [--fake-fail I,J] [--fake-step-us N] [--cost-spread]
 //               [--bench]   (print the farm's summary as JSON on rank 0: wall, compute and write seconds)
+//               [--quiet | --verbose]   (as sgf-mc's)
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
@@ -14,13 +15,14 @@
 #include "Error.h"
 #include "FakeTask.h"
 #include "Farm.h"
+#include "Log.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"sgf-mc-fake: the farm with fake tasks (tests)", "sgf-mc-fake"};
   sgf::RunRequest request;
   sgf::test::FakeConfig fake;
   std::vector<std::size_t> throwIn, failIn;
-  bool bench = false;
+  bool bench = false, quiet = false, verbose = false;
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // a later option wins
   app.add_option("campaign", request.campaignFile)->required();
   app.add_option("--output", request.output);
@@ -34,7 +36,11 @@ int main(int argc, char** argv) {
   app.add_option("--fake-step-us", fake.stepMicros);
   app.add_flag("--cost-spread", fake.costSpread);
   app.add_flag("--bench", bench);
+  app.add_flag("--quiet", quiet);
+  app.add_flag("--verbose", verbose);
   CLI11_PARSE(app, argc, argv);
+  if (quiet) sgf::log::setThreshold(sgf::log::Level::warn);
+  if (verbose) sgf::log::setThreshold(sgf::log::Level::debug);
   fake.throwIn = {throwIn.begin(), throwIn.end()};
   fake.failResultIn = {failIn.begin(), failIn.end()};
   const bool spread = fake.costSpread;
