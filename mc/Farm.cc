@@ -758,7 +758,7 @@ static void reportTaskThreads(const CampaignSpec& spec, const MpiSession& mpi) {
                         "lower numerics.threads", threads);
   else if (threads == 1 && spec.numerics.threads == 0)
     line += "; give each rank several cores (mpirun --map-by slot:PE=T, sbatch --cpus-per-task=T) to thread them";
-  // Rank 1 says it for the workers: rank 0 is the master and runs no task.
+  // The first worker says it for all of them: with workers, rank 0 is the master and runs no task.
   log::sgfmc.write(threads > cpus ? log::Level::warn : log::Level::info, line, log::From::ThisRank);
 }
 

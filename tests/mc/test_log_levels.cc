@@ -46,11 +46,12 @@ TEST(LogLevels, TheRunVerbsLinesAreInfoAndQuietDropsThem) {
   dir.write("fake.yaml", test::fakeCampaign());
   const test::RunResult made = test::runFake(dir.path(), 0, "fake.yaml --output fake.h5 --fake-steps 50");
   ASSERT_EQ(made.code, 0) << made.err;
-  // The finished store's rerun by sgf-mc itself: one info line.
+  // The finished store's rerun by sgf-mc itself: two info lines.
   const test::RunResult plain = mc(dir, "fake.yaml --output fake.h5 --no-summary");
   ASSERT_EQ(plain.code, 0) << plain.err;
-  EXPECT_EQ(plain.err, "sgf-mc: campaign fake: 12 tasks; store " + dir.file("fake.h5") +
-                           " (resumed: 12 done, 0 failed, 0 to run)\n");
+  EXPECT_EQ(plain.err,
+            "sgf-mc: campaign fake: 12 tasks; store fake.h5 (resumed: 12 done, 0 failed, 0 to run)\n"
+            "sgf-mc: campaign fake complete: 12 done, 0 failed (store fake.h5)\n");
   const test::RunResult quiet = mc(dir, "fake.yaml --output fake.h5 --no-summary --quiet");
   EXPECT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
@@ -68,7 +69,7 @@ TEST(LogLevels, OnTwoRanksQuietKeepsOnlyTheFailuresAndDefaultKeepsRankZerosLines
   b.write("fake.yaml", test::fakeCampaign());
   const test::RunResult plain = test::runFake(a.path(), 2, args);
   ASSERT_EQ(plain.code, 0) << plain.err;
-  EXPECT_EQ(firstLine(plain.err), "sgf-mc: campaign fake: 12 tasks (24 tests) on 2 ranks; store " + a.file("fake.h5"));
+  EXPECT_EQ(firstLine(plain.err), "sgf-mc: campaign fake: 12 tasks (24 tests) on 2 ranks; store fake.h5");
   EXPECT_NE(plain.err.find("\nsgf-mc: task 2 (cov 0, realization 2) failed: fake blow-up"), std::string::npos) << plain.err;
   EXPECT_NE(plain.err.find("\nsgf-mc: 11/12 done, 1 failed"), std::string::npos) << plain.err;  // progress: info
   EXPECT_NE(plain.err.find("\nsgf-mc: campaign fake complete: 11 done, 1 failed"), std::string::npos) << plain.err;
