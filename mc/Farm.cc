@@ -624,8 +624,9 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
         return;
       }
       if (reader.info().gitRevision != SGF_GIT_REVISION || reader.info().version != SGF_VERSION)
-        log::warn("warning: the store was created by sgf-mc {} (git {}), this is {} (git {}): results are bit-identical "
-                  "only on the same binary", reader.info().version, reader.info().gitRevision, SGF_VERSION, SGF_GIT_REVISION);
+        log::warn("warning: the store was created by sgf-mc {} (git {}), this is {} (git {}): results are "
+                  "bit-identical only on the same binary",
+                  reader.info().version, reader.info().gitRevision, SGF_VERSION, SGF_GIT_REVISION);
     }
     ensureDirectory(ckDir);
   });
@@ -637,8 +638,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
     summary.done = counts[0], summary.failed = counts[1], summary.pending = counts[2];
     summary.wallSeconds = secondsSince(wall0);
     if (rank == 0 && options.progress)
-      log::info("campaign {}: {} tasks; store {} (resumed: {} done, {} failed, 0 to run)", spec.name, plan.tasks.size(), path,
-                summary.done, summary.failed);
+      log::info("campaign {}: {} tasks; store {} (resumed: {} done, {} failed, 0 to run)", spec.name,
+                plan.tasks.size(), path, summary.done, summary.failed);
     return summary;
   }
 
@@ -657,8 +658,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
     if (!damage.empty() && options.progress) {
       std::set<std::size_t> tasks;
       for (const StoreDamage& d : damage) tasks.insert(d.task);
-      log::warn("{}: {} {} to recompute, the first: {}", path, tasks.size(), tasks.size() == 1 ? "damaged task" : "damaged tasks",
-                describe(damage.front()));
+      log::warn("{}: {} {} to recompute, the first: {}", path, tasks.size(),
+                tasks.size() == 1 ? "damaged task" : "damaged tasks", describe(damage.front()));
     }
     std::vector<bool> toRun(status.size(), false);
     for (std::size_t i = 0; i < status.size(); ++i) {
@@ -674,8 +675,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
 
   std::unique_ptr<Progress> progress;
   if (rank == 0 && options.progress) {
-    log::info("campaign {}: {} tasks ({} tests) on {} {}; store {}{}", spec.name, plan.tasks.size(), spec.tests(), ranks,
-              ranks == 1 ? "rank" : "ranks", path,
+    log::info("campaign {}: {} tasks ({} tests) on {} {}; store {}{}", spec.name, plan.tasks.size(), spec.tests(),
+              ranks, ranks == 1 ? "rank" : "ranks", path,
               doneBefore + failedBefore > 0
                   ? fmt::format(" (resumed: {} done, {} failed, {} to run)", doneBefore, failedBefore, queue.size())
                   : "");
@@ -751,11 +752,11 @@ static void reportTaskThreads(const CampaignSpec& spec, const MpiSession& mpi) {
   const CampaignPlan plan = planCampaign(spec);
   if (plan.parts <= 1 || mpi.rank() != (mpi.size() > 1 ? 1 : 0)) return;
   const int threads = std::min(plan.parts, taskThreads(spec)), cpus = cpusAvailable();
-  std::string line = fmt::format("rank {} runs each task on {} thread{} over {} parts ({} CPU{} available to it)", mpi.rank(),
-                                 threads, threads > 1 ? "s" : "", plan.parts, cpus, cpus > 1 ? "s" : "");
+  std::string line = fmt::format("rank {} runs each task on {} thread{} over {} parts ({} CPU{} available to it)",
+                                 mpi.rank(), threads, threads > 1 ? "s" : "", plan.parts, cpus, cpus > 1 ? "s" : "");
   if (threads > cpus)
-    line += fmt::format("; warning: more threads than CPUs: bind each rank to its cores (mpirun --map-by slot:PE={}) or "
-                        "lower numerics.threads", threads);
+    line += fmt::format("; warning: more threads than CPUs: bind each rank to its cores (mpirun --map-by slot:PE={}) "
+                        "or lower numerics.threads", threads);
   else if (threads == 1 && spec.numerics.threads == 0)
     line += "; give each rank several cores (mpirun --map-by slot:PE=T, sbatch --cpus-per-task=T) to thread them";
   // The first worker says it for all of them: with workers, rank 0 is the master and runs no task.

@@ -1,7 +1,8 @@
 #pragma once
-// Rank 0's progress on stderr (info lines; failures are warnings): tasks done/total, failures, throughput, ETA. On a terminal one line is
+// Rank 0's progress on stderr: tasks done/total, failures, throughput, ETA. On a terminal one line is
 // redrawn in place (\r, at most 5 times a second); otherwise plain lines, at most one per `interval`
-// seconds, plus one at the end. Failures are always printed at once on a line of their own.
+// seconds, plus one at the end. Failures are always printed at once on a line of their own. Progress
+// lines are the logger's info (none with --quiet), failures its warnings.
 #include <chrono>
 #include <cstddef>
 #include <ostream>

@@ -12,8 +12,10 @@ namespace {
 // line. A verb with a --quiet of its own (analyze: print only where the report went) keeps it: its
 // count is read like ours.
 void addLogFlags(CLI::App& app) {
-  if (!app.get_option_no_throw("--quiet")) app.add_flag("--quiet")->description("print only warnings and errors on stderr");
-  if (!app.get_option_no_throw("--verbose")) app.add_flag("--verbose")->description("also print debug messages on stderr");
+  if (!app.get_option_no_throw("--quiet"))
+    app.add_flag("--quiet")->description("print only warnings and errors on stderr");
+  if (!app.get_option_no_throw("--verbose"))
+    app.add_flag("--verbose")->description("also print debug messages on stderr");
   for (CLI::App* verb : app.get_subcommands(std::function<bool(CLI::App*)>{})) addLogFlags(*verb);
 }
 

@@ -134,8 +134,8 @@ std::vector<TaskOutcome> runMaster(const SeismicCase& c, int ranks, std::size_t 
   const auto report = [&](std::size_t task, int rank, const TaskOutcome& o) {
     ++done;
     log::sgfmc.write(o.ok ? log::Level::info : log::Level::warn,
-                     fmt::format("seismic: [{}/{}] {} on rank {}: {} ({:g} s)", done, c.tasks.size(), c.label(c.tasks[task]),
-                                 rank, o.ok ? "done" : "FAILED: " + o.failure,
+                     fmt::format("seismic: [{}/{}] {} on rank {}: {} ({:g} s)", done, c.tasks.size(),
+                                 c.label(c.tasks[task]), rank, o.ok ? "done" : "FAILED: " + o.failure,
                                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
   };
   const auto assignOrStop = [&](int w) {
