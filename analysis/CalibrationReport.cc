@@ -1,22 +1,18 @@
 #include "CalibrationReport.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "Gnuplot.h"
+#include "NumberText.h"
 
 namespace sgf {
 
 namespace {
 
-std::string num(double x, int digits = 4) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+std::string num(double x, int digits = 4) { return significant(x, digits); }
 
 }  // namespace
 

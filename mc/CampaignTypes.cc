@@ -14,6 +14,7 @@
 #include "CampaignSummary.h"
 #include "ConvergenceStudy.h"
 #include "Error.h"
+#include "Log.h"
 #include "MorrisCampaign.h"
 #include "Plan.h"
 
@@ -25,6 +26,8 @@ CampaignSpec storedCampaign(const StoreReader& store, const std::string& storePa
 }
 
 namespace {
+
+constexpr log::Channel analyzeLog{"sgf-mc analyze"};
 
 // ---- task lists ----------------------------------------------------------------------------------------
 
@@ -80,8 +83,7 @@ int analyzeSweep(const AnalyzeRequest& request) {
     options.targetStandardError = spec.sample.targetStandardError;
     options.minRealizations = static_cast<std::size_t>(spec.sample.minRealizations);
   } catch (const Error& e) {
-    std::cerr << "sgf-mc analyze: the stored campaign does not parse here (" << e.what()
-              << "); θ is fitted with δ_f = 0.05\n";
+    analyzeLog.warn("the stored campaign does not parse here ({}); θ is fitted with δ_f = 0.05", e.what());
   }
   // The reader is closed before the store is reopened for writing (HDF5 refuses both in one process).
   const CampaignAnalysis a = analyzeCampaign(StoreReader(request.store), options);
@@ -92,7 +94,7 @@ int analyzeSweep(const AnalyzeRequest& request) {
     where = w.sideFile ? "tables in " + w.path + " (" + w.reason + ")" : "tables in " + w.path + ":/analysis";
   }
   if (!request.quiet) std::cout << reportText(a) << "\n";
-  for (const std::string& n : files.notes) std::cerr << "sgf-mc analyze: " << n << "\n";
+  for (const std::string& n : files.notes) analyzeLog.warn("{}", n);
   std::cout << "report: " << request.dir << "/report.md (CSV tables, ensemble.csv, plots/)"
             << (where.empty() ? "" : "; " + where) << "\n";
   return 0;

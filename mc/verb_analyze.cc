@@ -12,12 +12,15 @@
 #include "Campaign.h"
 #include "CampaignTypes.h"
 #include "Error.h"
+#include "Log.h"
 #include "Store.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
 
 namespace {
+
+constexpr log::Channel analyzeLog{"sgf-mc analyze"};
 
 struct Options {
   std::string store, out;
@@ -40,8 +43,8 @@ int analyze(const Options& o) {
     // damaged tasks would look complete).
     if (!reader.damage().empty()) badInput(damageLine(o.store, reader.damage()));
     if (!reader.info().checksummed())
-      std::cerr << "sgf-mc analyze: " << o.store << ": unverified: schema " << reader.info().schemaVersion
-                << " was written before checksums; only the plausibility of its values is checked\n";
+      analyzeLog.warn("{}: unverified: schema {} was written before checksums; only the plausibility of its values is "
+                      "checked", o.store, reader.info().schemaVersion);
     type = reader.info().campaignType;
   }
   // Stores from before campaign types were recorded are sweeps.
@@ -111,7 +114,7 @@ Action addAnalyzeVerb(CLI::App& app) {
                                    "STORE without .h5, plus -analysis)");
   sub->add_flag("--idriss", o->idriss, "also fit the Idriss exponent t of δ = N^(−t) per test");
   sub->add_flag("--no-store", o->noStore, "leave the store untouched (no /analysis group, no side file)");
-  sub->add_flag("--quiet", o->quiet, "print only where the report went");
+  sub->add_flag("--quiet", o->quiet, "print only where the report went, and only warnings and errors on stderr");
   return [o] { return analyzeLeavingNothingOnFailure(*o); };
 }
 
