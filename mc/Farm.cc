@@ -9,8 +9,6 @@
 
 #include <dirent.h>
 #include <mpi.h>
-#include <sched.h>
-#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -25,7 +23,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "BuildInfo.h"
 #include "CampaignPlan.h"
@@ -33,8 +30,10 @@
 #include "CampaignStoreCheck.h"
 #include "Checkpoint.h"
 #include "Error.h"
+#include "FaultInjection.h"
 #include "Progress.h"
 #include "Store.h"
+#include "TaskFarm.h"
 
 namespace sgf {
 
@@ -45,69 +44,19 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // ---------------------------------------------------------------------------------------------------
-// Test hooks
-
-std::uint64_t envCount(const char* name) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return 0;
-  char* end = nullptr;
-  const unsigned long long n = std::strtoull(v, &end, 10);
-  return end && *end == '\0' ? n : 0;
-}
-
-struct Hooks {
-  std::uint64_t killAfterTasks = envCount("SGF_TEST_KILL_AFTER_TASKS");
-  std::uint64_t killDuringWrite = envCount("SGF_TEST_KILL_DURING_WRITE");
-  std::uint64_t killMidTask = envCount("SGF_TEST_KILL_MID_TASK");
-  std::uint64_t interruptAfterTasks = envCount("SGF_TEST_INTERRUPT_AFTER_TASKS");
-  std::uint64_t killDuringCheckpoint = envCount("SGF_TEST_KILL_DURING_CHECKPOINT");
-  std::uint64_t checkpoints = 0;  // checkpoint writes begun
-  std::uint64_t written = 0;  // tasks this process has written completely
-  std::uint64_t writes = 0;   // task writes begun
-};
-
-[[noreturn]] void killSelf() {
-  std::fflush(nullptr);
-  ::raise(SIGKILL);
-  std::abort();
-}
-
-// ---------------------------------------------------------------------------------------------------
-// Messages. Reports go to rank 0 with kTagReport; rank 0 answers with ASSIGN, INTERRUPT or STOP.
-
-constexpr int kTagReport = 71, kTagAssign = 72, kTagInterrupt = 73, kTagStop = 74;
-
-enum class ReportKind : std::int32_t { Ready = 0, Done = 1, Failed = 2, Interrupted = 3 };
-
-constexpr std::size_t kReportCsa = 16;  // N_U values a report carries (sample.target_standard_error)
-
-struct Report {
-  std::int64_t task = -1;
-  ReportKind kind = ReportKind::Ready;
-  std::int32_t pad = 0;
-  double wallSeconds = 0;
-  double nu[kReportCsa] = {};         // per CSA: N_U when liquefied, else NaN
-  char reason[kStoreReasonLength] = {};
-};
-
-void sendReport(const Report& r) {
-  MPI_Send(&r, sizeof r, MPI_BYTE, 0, kTagReport, MPI_COMM_WORLD);
-}
-
-void sendToWorker(int worker, int tag, std::int64_t task = -1) {
-  MPI_Send(&task, 1, MPI_INT64_T, worker, tag, MPI_COMM_WORLD);
-}
-
-// ---------------------------------------------------------------------------------------------------
 // One task on the rank that runs it.
 
-struct Outcome {
-  std::size_t task = 0;
-  TaskStatus status = TaskStatus::Pending;
-  std::string reason;
-  double wallSeconds = 0;
-  std::vector<double> nu;             // per CSA: N_U when liquefied, else NaN; empty for a failed task
-};
+// A finished task's report carries its N_U per CSA (N_U when liquefied, else NaN; none for a failed
+// task) to rank 0's stopping rule.
+std::string encodeNu(const std::vector<double>& nu) {
+  return {reinterpret_cast<const char*>(nu.data()), nu.size() * sizeof(double)};
+}
+
+std::vector<double> decodeNu(const std::string& bytes) {
+  std::vector<double> nu(bytes.size() / sizeof(double));
+  if (!nu.empty()) std::memcpy(nu.data(), bytes.data(), nu.size() * sizeof(double));
+  return nu;
+}
 
 // N_U per CSA of a finished realization, as the stopping rule reads it (NaN: not liquefied).
 std::vector<double> liquefiedNu(const RealizationResult& r, NuCriterion criterion) {
@@ -153,21 +102,22 @@ class StoppingState {
   std::vector<std::size_t> stopAt_;
 };
 
-class Runner {
+// A DEM task on the rank that runs it: made by the factory (from its checkpoint when it has one),
+// checkpointed every spec.checkpoint.interval seconds, written into the store by this rank.
+class Runner : public TaskRunner {
  public:
   Runner(const CampaignSpec& spec, const FarmPlan& plan, const TaskFactory& factory, const FarmOptions& options,
-         StoreWriter& store, Hooks& hooks, int rank)
-      : spec_(spec), plan_(plan), factory_(factory), options_(options), store_(store), hooks_(hooks), rank_(rank) {
+         StoreWriter& store, int rank)
+      : spec_(spec), plan_(plan), factory_(factory), options_(options), store_(store), rank_(rank) {
     header_.campaign = campaignFingerprint(spec.sourceText);
     header_.producer = std::string(SGF_VERSION) + " " + SGF_GIT_REVISION;
   }
 
-  bool busy() const { return running_; }
-  std::size_t task() const { return key_.index; }
+  bool busy() const override { return running_; }
   double computeSeconds() const { return compute_; }
   double writeSeconds() const { return write_; }
 
-  void start(std::size_t index) {
+  void start(std::size_t index) override {
     const PlannedTask& p = plan_.tasks.at(index);
     key_ = p.key;
     running_ = true;
@@ -204,8 +154,7 @@ class Runner {
     compute_ += secondsSince(t0);
   }
 
-  // One slice; true once the task is finished (then finish() writes it).
-  bool slice() {
+  bool slice() override {
     if (failed_) return true;
     const auto t0 = Clock::now();
     bool finished = false;
@@ -226,55 +175,48 @@ class Runner {
     compute_ += secondsSince(t0);
     ++slices_;
     if (finished) return true;
-    if (hooks_.killMidTask && slices_ * options_.sliceSteps >= hooks_.killMidTask) {
-      checkpoint();
-      killSelf();
-    }
+    faultInjection().afterSlice(slices_ * options_.sliceSteps, [this] { checkpoint(); });
     if (spec_.checkpoint.interval > 0 && secondsSince(lastCheckpoint_) >= spec_.checkpoint.interval) checkpoint();
     return false;
   }
 
   // Writes the finished task into the store, removes its checkpoint.
-  Outcome finish() {
+  TaskReport finish() override {
     RealizationResult result = task_ ? task_->result() : RealizationResult{};
     const PlannedTask& p = plan_.tasks.at(key_.index);
     result.covIndex = p.key.covIndex;
     result.realization = p.key.realization;
     result.cov = p.cov;
     result.parameters = p.key.point;
-    Outcome o;
+    TaskReport o;
     o.task = key_.index;
+    TaskStatus status = TaskStatus::Done;
     if (failed_) {
-      o.status = TaskStatus::Failed;
+      status = TaskStatus::Failed;
       o.reason = reason_;
       for (TestRecord& t : result.tests)
         if (t.failure.empty()) t.failure = "the task failed: " + reason_;
     } else if (!result.failure.empty()) {
-      o.status = TaskStatus::Failed;
+      status = TaskStatus::Failed;
       o.reason = result.failure;
-    } else {
-      o.status = TaskStatus::Done;
     }
+    o.failed = status == TaskStatus::Failed;
     if (!(result.wallSeconds > 0)) result.wallSeconds = secondsSince(started_);
     o.wallSeconds = result.wallSeconds;
-    if (o.status == TaskStatus::Done) o.nu = liquefiedNu(result, spec_.test.nuCriterion);
+    if (status == TaskStatus::Done) o.payload = encodeNu(liquefiedNu(result, spec_.test.nuCriterion));
     const auto t0 = Clock::now();
-    const std::uint64_t write = ++hooks_.writes;
-    store_.writeTask(key_.index, result, o.status, o.reason, spec_.test.nuCriterion, [&] {
-      if (hooks_.killDuringWrite && write == hooks_.killDuringWrite) killSelf();
-    });
+    store_.writeTask(key_.index, result, status, o.reason, spec_.test.nuCriterion,
+                     [] { faultInjection().duringTaskWrite(); });
     write_ += secondsSince(t0);
     removeCheckpoint(checkpointPath(spec_.storePath, key_.index));
     task_.reset();
     running_ = false;
-    ++hooks_.written;
-    if (hooks_.killAfterTasks && hooks_.written == hooks_.killAfterTasks) killSelf();
-    if (hooks_.interruptAfterTasks && hooks_.written == hooks_.interruptAfterTasks) ::raise(SIGUSR1);
+    faultInjection().afterTaskWrite();
     return o;
   }
 
   // Interrupted: checkpoint the running task (if it can be saved) and drop it; it stays pending.
-  void abandon() {
+  void abandon() override {
     if (running_ && task_ && !failed_ && !stale_) checkpoint();
     task_.reset();
     running_ = false;
@@ -294,10 +236,8 @@ class Runner {
     std::ostringstream out;
     task_->save(out);
     header_.task = key_.index;
-    const std::uint64_t write = ++hooks_.checkpoints;
-    writeCheckpoint(checkpointPath(spec_.storePath, key_.index), header_, out.str(), [&] {
-      if (hooks_.killDuringCheckpoint && write == hooks_.killDuringCheckpoint) killSelf();
-    });
+    writeCheckpoint(checkpointPath(spec_.storePath, key_.index), header_, out.str(),
+                    [] { faultInjection().duringCheckpointWrite(); });
     lastCheckpoint_ = Clock::now();
     write_ += secondsSince(t0);
   }
@@ -307,7 +247,6 @@ class Runner {
   const TaskFactory& factory_;
   const FarmOptions& options_;
   StoreWriter& store_;
-  Hooks& hooks_;
   int rank_;
   CheckpointHeader header_;
   TaskKey key_;
@@ -326,210 +265,41 @@ std::string taskLabel(const FarmPlan& plan, std::size_t task) {
   return os.str();
 }
 
-// ---------------------------------------------------------------------------------------------------
-// The master (rank 0).
+// Rank 0's side of a DEM campaign: the stopping rule and the progress lines.
+class CampaignMaster : public FarmMaster {
+ public:
+  CampaignMaster(const CampaignSpec& spec, const FarmPlan& plan, const FarmOptions& options, Progress* progress,
+                 StoppingState& stopping)
+      : spec_(spec), plan_(plan), options_(options), progress_(progress), stopping_(stopping) {}
 
-struct MasterResult {
-  std::size_t ran = 0;
-  bool interrupted = false;
-};
-
-MasterResult runMaster(const CampaignSpec& spec, const FarmPlan& plan, const FarmOptions& options, Runner& runner,
-                       std::deque<std::size_t> queue, int ranks, Progress* progress, StoppingState& stopping_) {
-  MasterResult out;
-  std::vector<int> outstanding(static_cast<std::size_t>(ranks), 0);
-  std::vector<bool> stopped(static_cast<std::size_t>(ranks), false), interruptSent(static_cast<std::size_t>(ranks), false);
-  int active = ranks - 1;
-  bool stopping = false;
-  Backoff backoff;
-
-  const auto record = [&](const Outcome& o) {
-    ++out.ran;
-    if (stopping_.record(o.task, o.status == TaskStatus::Failed, o.nu)) {
+  void finished(const TaskReport& o, int, std::deque<std::size_t>& queue) override {
+    if (stopping_.record(o.task, o.failed, decodeNu(o.payload))) {
       // The level's standard error is small enough: its realizations not started yet are not needed.
       const std::size_t before = queue.size();
       queue.erase(std::remove_if(queue.begin(), queue.end(), [&](std::size_t t) { return stopping_.notNeeded(t); }),
                   queue.end());
-      const TaskKey& k = plan.tasks.at(o.task).key;
-      if (options.progress)
-        std::cerr << "sgf-mc: COV level " << spec.sample.cov[k.covIndex].value << " stops at "
+      const TaskKey& k = plan_.tasks.at(o.task).key;
+      if (options_.progress)
+        std::cerr << "sgf-mc: COV level " << spec_.sample.cov[k.covIndex].value << " stops at "
                   << stopping_.stopAt(k.covIndex) << " realizations (standard error of mean N_U <= "
-                  << spec.sample.targetStandardError << "); " << before - queue.size() << " tasks not needed"
+                  << spec_.sample.targetStandardError << "); " << before - queue.size() << " tasks not needed"
                   << std::endl;
     }
-    if (!progress) return;
-    if (o.status == TaskStatus::Failed) progress->taskFailed(taskLabel(plan, o.task) + " failed: " + o.reason);
-    else progress->taskDone(o.wallSeconds);
-  };
-  const auto stop = [&](int w) {
-    if (stopped[w]) return;
-    sendToWorker(w, kTagStop);
-    stopped[w] = true;
-    outstanding[w] = 0;
-    --active;
-  };
-  const auto topUp = [&](int w) {
-    const int target = 1 + (queue.size() >= 2 * static_cast<std::size_t>(ranks) ? options.prefetch : 0);
-    while (outstanding[w] < target && !queue.empty()) {
-      sendToWorker(w, kTagAssign, static_cast<std::int64_t>(queue.front()));
-      queue.pop_front();
-      ++outstanding[w];
-    }
-    if (outstanding[w] == 0) stop(w);
-  };
-  const auto beginStop = [&] {
-    if (stopping) return;
-    stopping = true;
-    out.interrupted = true;
-    for (int w = 1; w < ranks; ++w) {
-      if (stopped[w]) continue;
-      if (outstanding[w] == 0) stop(w);
-      else if (!interruptSent[w]) {
-        sendToWorker(w, kTagInterrupt);
-        interruptSent[w] = true;
-      }
-    }
-  };
-  const auto serve = [&] {
-    bool any = false;
-    for (;;) {
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, kTagReport, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) break;
-      any = true;
-      Report r;
-      MPI_Recv(&r, sizeof r, MPI_BYTE, st.MPI_SOURCE, kTagReport, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      const int w = st.MPI_SOURCE;
-      switch (r.kind) {
-        case ReportKind::Ready:
-          if (stopping) stop(w);
-          else topUp(w);
-          break;
-        case ReportKind::Done:
-        case ReportKind::Failed: {
-          Outcome o;
-          o.task = static_cast<std::size_t>(r.task);
-          o.status = r.kind == ReportKind::Done ? TaskStatus::Done : TaskStatus::Failed;
-          o.reason.assign(r.reason, ::strnlen(r.reason, sizeof r.reason));
-          o.wallSeconds = r.wallSeconds;
-          if (o.status == TaskStatus::Done)
-            o.nu.assign(r.nu, r.nu + std::min(kReportCsa, spec.test.csa.size()));
-          record(o);
-          if (outstanding[w] > 0) --outstanding[w];
-          if (stopping) {
-            if (outstanding[w] == 0) stop(w);
-          } else {
-            topUp(w);
-          }
-          break;
-        }
-        case ReportKind::Interrupted:
-          outstanding[w] = 0;
-          beginStop();
-          stop(w);
-          break;
-      }
-    }
-    return any;
-  };
-
-  for (;;) {
-    const bool served = serve();
-    if (!stopping && interruptRequested()) beginStop();
-    if (stopping && runner.busy()) runner.abandon();
-    if (progress) progress->tick();
-    if (runner.busy()) {
-      if (runner.slice()) record(runner.finish());
-      backoff.reset();
-      continue;
-    }
-    if (!stopping && !queue.empty()) {
-      const std::size_t next = queue.front();
-      queue.pop_front();
-      runner.start(next);
-      backoff.reset();
-      continue;
-    }
-    if (active == 0) break;
-    if (served) backoff.reset();
-    else backoff.pause();
+    if (!progress_) return;
+    if (o.failed) progress_->taskFailed(taskLabel(plan_, o.task) + " failed: " + o.reason);
+    else progress_->taskDone(o.wallSeconds);
   }
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------------------
-// A worker (rank > 0).
-
-void runWorker(Runner& runner) {
-  // A consolidation on this rank serves no messages for tens of seconds: it looks for the master's
-  // INTERRUPT itself (the loop below receives it).
-  setInterruptProbe([] {
-    int flag = 0;
-    MPI_Iprobe(0, kTagInterrupt, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
-    return flag != 0;
-  });
-  struct ProbeOff {
-    ~ProbeOff() { setInterruptProbe({}); }
-  } probeOff;
-  std::deque<std::size_t> mine;
-  bool stop = false, interruptAsked = false, interrupted = false;
-  Backoff backoff;
-  Report ready;
-  sendReport(ready);
-  for (;;) {
-    bool got = false;
-    for (;;) {
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) break;
-      got = true;
-      std::int64_t task = -1;
-      MPI_Recv(&task, 1, MPI_INT64_T, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (st.MPI_TAG == kTagAssign) {
-        if (!interrupted) mine.push_back(static_cast<std::size_t>(task));
-      } else if (st.MPI_TAG == kTagInterrupt) {
-        interruptAsked = true;
-      } else if (st.MPI_TAG == kTagStop) {
-        stop = true;
-      }
-    }
-    if (stop) break;
-    if (!interrupted && (interruptAsked || interruptRequested()) && (runner.busy() || !mine.empty())) {
-      // Checkpoint and drop the running task, drop the ones held; the master answers with STOP.
-      runner.abandon();
-      mine.clear();
-      Report r;
-      r.kind = ReportKind::Interrupted;
-      sendReport(r);
-      interrupted = true;
-      continue;
-    }
-    if (!interrupted && runner.busy()) {
-      if (runner.slice()) {
-        const Outcome o = runner.finish();
-        Report r;
-        r.task = static_cast<std::int64_t>(o.task);
-        r.kind = o.status == TaskStatus::Done ? ReportKind::Done : ReportKind::Failed;
-        r.wallSeconds = o.wallSeconds;
-        for (std::size_t c = 0; c < kReportCsa; ++c) r.nu[c] = c < o.nu.size() ? o.nu[c] : NAN;
-        std::strncpy(r.reason, o.reason.c_str(), sizeof r.reason - 1);
-        sendReport(r);
-      }
-      backoff.reset();
-      continue;
-    }
-    if (!interrupted && !mine.empty()) {
-      runner.start(mine.front());
-      mine.pop_front();
-      backoff.reset();
-      continue;
-    }
-    if (got) backoff.reset();
-    else backoff.pause();
+  void tick() override {
+    if (progress_) progress_->tick();
   }
-}
+
+ private:
+  const CampaignSpec& spec_;
+  const FarmPlan& plan_;
+  const FarmOptions& options_;
+  Progress* progress_;
+  StoppingState& stopping_;
+};
 
 std::string parentFolder(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -686,14 +456,13 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
   }
 
   // 4. The run. An exception here is fatal for the job (a rank cannot leave the others waiting).
-  static Hooks hooks;  // per process: a calibration calls runFarm once per evaluation
-  Runner runner(spec, plan, factory, options, *store, hooks, rank);
-  MasterResult master;
+  Runner runner(spec, plan, factory, options, *store, rank);
+  CampaignMaster campaignMaster(spec, plan, options, progress.get(), stopping);
+  TaskFarmResult master;
   MPI_Barrier(MPI_COMM_WORLD);
   const auto loop0 = Clock::now();
   try {
-    if (rank == 0) master = runMaster(spec, plan, options, runner, std::move(queue), ranks, progress.get(), stopping);
-    else runWorker(runner);
+    master = runTaskFarm(runner, std::move(queue), &campaignMaster, options.prefetch);
   } catch (const std::exception& e) {
     std::cerr << "sgf-mc: rank " << rank << ": " << e.what() << " (aborting the job; rerun the same command to resume)"
               << std::endl;

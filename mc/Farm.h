@@ -1,12 +1,8 @@
 #pragma once
-// The MPI sample farm. Every rank of MPI_COMM_WORLD calls runFarm(). Rank 0 is the master
-// and also computes: between slices of its own task (Task::advance(sliceSteps)) it serves the workers
-// with non-blocking probes, handing out tasks longest-expected-first. Every rank writes its own tasks'
+// The MPI sample farm of a DEM campaign. Every rank of MPI_COMM_WORLD calls runFarm(). The tasks run
+// on the master/worker loop of mc/TaskFarm.h (rank 0 also computes, between slices of its own task
+// (Task::advance(sliceSteps)); tasks go out longest-expected-first). Every rank writes its own tasks'
 // rows into the store independently (a fixed slot per task); nothing is collective per task.
-//
-// Waiting never spins a core: a rank without work polls (MPI_Iprobe) with sleeps growing from 1 ms
-// to 20 ms after a brief yield phase. A worker holds one task ahead (prefetch) while the queue is long,
-// so the master's unsplittable slices (a consolidation) do not stall it; near the end it holds only one.
 //
 // Resume: done tasks are skipped; failed tasks stay failed unless retryFailed. A task with a checkpoint
 // (`<store>.checkpoints/task-<i>.bin`, written every spec.checkpoint.interval seconds of its wall time)
@@ -21,12 +17,7 @@
 // and returns without its lock, its checkpoint folder or a write, so a complete store in a read-only
 // place is a no-op.
 //
-// Test hooks (environment, every rank counts for itself; the process raises SIGKILL on itself):
-//   SGF_TEST_KILL_AFTER_TASKS=k     after its k-th task is completely written
-//   SGF_TEST_KILL_DURING_WRITE=k    in its k-th task write, after the results, before outcome/status
-//   SGF_TEST_KILL_MID_TASK=s        once a task has run s steps (slices × slice size): checkpoint, kill
-//   SGF_TEST_KILL_DURING_CHECKPOINT=k  in its k-th checkpoint write, half-way through the temporary file
-//   SGF_TEST_INTERRUPT_AFTER_TASKS=k  raise SIGUSR1 on itself after its k-th task (the clean path)
+// Kills and signals for the tests come in through mc/FaultInjection.h (a no-op in sgf-mc).
 #include <cstdint>
 #include <functional>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// MPI pieces the DEM farm and the seismic farm share: the session around a command, waiting without
-// spinning a core, and one agreed outcome when a step can fail on some ranks.
+// MPI pieces the farm (mc/TaskFarm.h) and the verbs share: the session around a command, waiting
+// without spinning a core, and one agreed outcome when a step can fail on some ranks.
 #include <mpi.h>
 #include <sched.h>
 

@@ -63,6 +63,10 @@ void Progress::taskDone(double) {
 void Progress::taskFailed(const std::string& what) {
   ++failed_;
   ++failedThisRun_;
+  note(what);
+}
+
+void Progress::note(const std::string& what) {
   if (drawnInPlace_) out_ << "\r\033[K";
   out_ << "sgf-mc: " << what << std::endl;
   drawnInPlace_ = false;

@@ -1,7 +1,7 @@
 #pragma once
 // Rank 0's progress on stderr: tasks done/total, failures, throughput, ETA. On a terminal one line is
 // redrawn in place (\r, at most 5 times a second); otherwise plain lines, at most one per `interval`
-// seconds, plus one at the end. Failures are always printed at once on a line of their own.
+// seconds, plus one at the end. Failures (and notes) are always printed at once on a line of their own.
 #include <chrono>
 #include <cstddef>
 #include <ostream>
@@ -16,6 +16,8 @@ class Progress {
            double interval = 30);
   void taskDone(double wallSeconds);
   void taskFailed(const std::string& what);
+  /// A line of its own ("sgf-mc: " + what), printed at once like a failure, without counting a task.
+  void note(const std::string& what);
   /// Redraws when due (call it often; cheap).
   void tick();
   /// The final line (and the newline that ends an in-place line).

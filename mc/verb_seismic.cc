@@ -1,34 +1,38 @@
 // sgf-mc seismic FILE.yaml [--out DIR] [--realizations N]: the Monte Carlo seismic analysis of the
 // monopile turbine on degrading p-y springs (analysis/seismic/README.md). Per event: the
 // non-degrading run, the ensemble-mean baseline and one run per ensemble realization, farmed out over
-// MPI ranks by a simple dynamic master/worker (rank 0 also computes, in slices, answering the workers
-// between them). Rank 0 prints the summary table and writes the CSV files and plots to DIR.
+// MPI ranks on the DEM campaigns' master/worker loop (mc/TaskFarm.h: rank 0 also computes, in slices,
+// answering the workers between them), with a line per run and the progress line on stderr. Rank 0
+// prints the summary table and writes the CSV files and plots to DIR.
+//
+// No resume: the runs' results live in rank 0's memory until the outputs are written, and a signal
+// ends the study as it ends any process (the whole study takes seconds to minutes).
 //
 // Every rank reads and checks the files and builds the model and the motions itself; the ranks agree
 // on the outcome, so bad input ends every rank with exit code 2 and nothing written. A run whose Newton
 // iterations fail is reported (summary, runs.csv) and left out of the statistics; the exit code is 1
 // when a non-degrading or baseline run failed (no DEL_norm then), else 0.
 #include <mpi.h>
-#include <sched.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
-#include <cstring>
 #include <deque>
 #include <iostream>
 #include <memory>
 #include <numeric>
 #include <optional>
 #include <sstream>
-#include <thread>
 
-#include "MpiSupport.h"
-#include "BinaryStream.h"
 #include "Error.h"
+#include "Farm.h"
+#include "MpiSupport.h"
+#include "Progress.h"
 #include "SeismicConfig.h"
 #include "SeismicStudy.h"
+#include "TaskFarm.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
@@ -42,174 +46,99 @@ struct SeismicOptions {
   bool checkOnly = false;
 };
 
-constexpr int kTagReady = 91, kTagResult = 92, kTagAssign = 93, kTagStop = 94;
-
-std::string encodeOutcome(std::int64_t task, const TaskOutcome& o) {
-  std::ostringstream out(std::ios::binary);
-  binary::put(out, task);
-  binary::put(out, static_cast<std::int32_t>(o.ok));
-  binary::putString(out, o.failure);
-  binary::putString(out, o.ok ? encodeResult(o.result) : std::string());
-  return out.str();
-}
-
-std::pair<std::int64_t, TaskOutcome> decodeOutcome(const std::string& bytes) {
-  std::istringstream in(bytes, std::ios::binary);
-  std::int64_t task = -1;
-  std::int32_t ok = 0;
-  binary::get(in, task);
-  binary::get(in, ok);
-  TaskOutcome o;
-  o.ok = ok != 0;
-  o.failure = binary::getString(in);
-  const std::string r = binary::getString(in);
-  if (o.ok) o.result = decodeResult(r);
-  return {task, std::move(o)};
-}
-
-// A task on this rank, advanced in slices.
-class Runner {
+// A seismic run on the rank that runs it, advanced `sliceSamples` record samples at a time. Its whole
+// result goes to rank 0 in the report; nothing is kept on disk until rank 0 writes the outputs.
+class SeismicRunner : public TaskRunner {
  public:
-  explicit Runner(const SeismicCase& c) : case_(c) {}
-  bool busy() const { return run_ != nullptr; }
-  std::size_t task() const { return task_; }
-  void start(std::size_t task) {
+  SeismicRunner(const SeismicCase& c, std::size_t sliceSamples) : case_(c), slice_(sliceSamples) {}
+  bool busy() const override { return busy_; }
+  void start(std::size_t task) override {
     task_ = task;
+    busy_ = true;
+    failed_ = false;
     failure_.clear();
     try {
       const SeismicTask& t = case_.tasks[task];
       run_ = std::make_unique<SeismicRun>(case_.system, case_.motions[t.event], case_.degradation(t), case_.runOptions());
     } catch (const Error& e) {
-      failure_ = e.what();
+      fail(e.what());
       run_.reset();
-      pendingFailure_ = true;
     }
   }
-  // True once the task is finished (outcome() then gives it).
-  bool slice(std::size_t samples) {
-    if (pendingFailure_) return true;
+  bool slice() override {
+    if (!run_) return true;
     try {
-      return run_->advance(samples);
+      return run_->advance(slice_);
     } catch (const Error& e) {
-      failure_ = e.what();
+      fail(e.what());
       return true;
     }
   }
-  TaskOutcome outcome() {
-    TaskOutcome o;
-    o.ok = failure_.empty();
-    o.failure = failure_;
-    if (o.ok) o.result = run_->result();
+  TaskReport finish() override {
+    TaskReport r;
+    r.task = task_;
+    r.failed = failed_;
+    r.reason = failure_;
+    if (!failed_) {
+      const SeismicRunResult result = run_->result();
+      r.wallSeconds = result.wallSeconds;
+      r.payload = encodeResult(result);
+    }
     run_.reset();
-    pendingFailure_ = false;
-    return o;
+    busy_ = false;
+    return r;
   }
-  bool hasPendingFailure() const { return pendingFailure_; }
+  // Not reached: the study installs no interrupt handlers, so a signal ends it as before.
+  void abandon() override {
+    run_.reset();
+    busy_ = false;
+  }
 
  private:
   const SeismicCase& case_;
+  std::size_t slice_;
   std::unique_ptr<SeismicRun> run_;
   std::size_t task_ = 0;
   std::string failure_;
-  bool pendingFailure_ = false;
+  bool busy_ = false, failed_ = false;
+
+  void fail(const std::string& why) {
+    failed_ = true;
+    failure_ = why;
+  }
 };
 
-void sendBytes(const std::string& bytes, int to, int tag) {
-  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
-}
-
-// Rank 0: hands out tasks longest first, runs its own between serving the workers.
-std::vector<TaskOutcome> runMaster(const SeismicCase& c, int ranks, std::size_t slice) {
-  std::vector<TaskOutcome> outcomes(c.tasks.size());
-  std::vector<std::size_t> order(c.tasks.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.cost(c.tasks[a]) > c.cost(c.tasks[b]); });
-  std::deque<std::size_t> queue(order.begin(), order.end());
-  std::size_t done = 0;
-  int stopped = 0;
-  Runner mine(c);
-  Backoff backoff;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto report = [&](std::size_t task, int rank, const TaskOutcome& o) {
-    ++done;
-    std::cerr << "sgf-mc: seismic: [" << done << "/" << c.tasks.size() << "] " << c.label(c.tasks[task]) << " on rank "
-              << rank << ": " << (o.ok ? "done" : "FAILED: " + o.failure) << " ("
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s)" << std::endl;
-  };
-  const auto assignOrStop = [&](int w) {
-    if (!queue.empty()) {
-      const std::int64_t t = static_cast<std::int64_t>(queue.front());
-      queue.pop_front();
-      MPI_Send(&t, 1, MPI_INT64_T, w, kTagAssign, MPI_COMM_WORLD);
+// Rank 0: every finished run's outcome, a line per run and the progress line.
+class SeismicMaster : public FarmMaster {
+ public:
+  SeismicMaster(const SeismicCase& c, Progress& progress) : case_(c), progress_(progress), outcomes_(c.tasks.size()) {}
+  void finished(const TaskReport& r, int rank, std::deque<std::size_t>&) override {
+    TaskOutcome& o = outcomes_.at(r.task);
+    o.ok = !r.failed;
+    o.failure = r.reason;
+    if (o.ok) o.result = decodeResult(r.payload);
+    ++done_;
+    std::ostringstream line;
+    line << "seismic: [" << done_ << "/" << case_.tasks.size() << "] " << case_.label(case_.tasks[r.task]) << " on rank "
+         << rank << ": " << (o.ok ? "done" : "FAILED: " + o.failure) << " ("
+         << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() << " s)";
+    if (o.ok) {
+      progress_.taskDone(r.wallSeconds);
+      progress_.note(line.str());
     } else {
-      const std::int64_t none = -1;
-      MPI_Send(&none, 1, MPI_INT64_T, w, kTagStop, MPI_COMM_WORLD);
-      ++stopped;
+      progress_.taskFailed(line.str());
     }
-  };
-  while (done < c.tasks.size() || stopped < ranks - 1) {
-    bool served = false;
-    for (;;) {
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) break;
-      served = true;
-      int count = 0;
-      MPI_Get_count(&st, MPI_BYTE, &count);
-      std::string bytes(static_cast<std::size_t>(count), '\0');
-      MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (st.MPI_TAG == kTagResult) {
-        auto [task, o] = decodeOutcome(bytes);
-        report(static_cast<std::size_t>(task), st.MPI_SOURCE, o);
-        outcomes[static_cast<std::size_t>(task)] = std::move(o);
-      }
-      assignOrStop(st.MPI_SOURCE);  // after READY or RESULT the worker wants its next task
-    }
-    if (mine.busy() || mine.hasPendingFailure()) {
-      if (mine.slice(slice)) {
-        const std::size_t task = mine.task();
-        outcomes[task] = mine.outcome();
-        report(task, 0, outcomes[task]);
-      }
-      backoff.reset();
-      continue;
-    }
-    if (!queue.empty()) {
-      mine.start(queue.front());
-      queue.pop_front();
-      backoff.reset();
-      continue;
-    }
-    if (served) backoff.reset();
-    else backoff.pause();
   }
-  return outcomes;
-}
+  void tick() override { progress_.tick(); }
+  std::vector<TaskOutcome>& outcomes() { return outcomes_; }
 
-void runWorker(const SeismicCase& c, std::size_t slice) {
-  const char ready = 0;
-  MPI_Send(&ready, 1, MPI_BYTE, 0, kTagReady, MPI_COMM_WORLD);
-  Runner runner(c);
-  Backoff backoff;
-  for (;;) {
-    int flag = 0;
-    MPI_Status st;
-    MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    if (!flag) {
-      backoff.pause();
-      continue;
-    }
-    backoff.reset();
-    std::int64_t task = -1;
-    MPI_Recv(&task, 1, MPI_INT64_T, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (st.MPI_TAG == kTagStop) return;
-    runner.start(static_cast<std::size_t>(task));
-    while (!runner.slice(slice)) {
-    }
-    sendBytes(encodeOutcome(task, runner.outcome()), 0, kTagResult);
-  }
-}
+ private:
+  const SeismicCase& case_;
+  Progress& progress_;
+  std::vector<TaskOutcome> outcomes_;
+  std::size_t done_ = 0;
+  const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
 
 int runSeismic(const SeismicOptions& o) {
   const MpiSession mpi;
@@ -234,14 +163,21 @@ int runSeismic(const SeismicOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (mpi.rank() == 0) std::cout << c.describe() << "on " << mpi.size() << (mpi.size() == 1 ? " rank" : " ranks") << "\n" << std::flush;
 
-  std::vector<TaskOutcome> outcomes;
+  // Longest first (ties in file order), so that a long event's runs do not end the study alone.
+  std::vector<std::size_t> order(c.tasks.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.cost(c.tasks[a]) > c.cost(c.tasks[b]); });
+  Progress progress(std::cerr, ::isatty(2) != 0, c.tasks.size(), 0, 0);
+  SeismicMaster master(c, progress);
+  SeismicRunner runner(c, o.sliceSamples);
   try {
-    if (mpi.rank() == 0) outcomes = runMaster(c, mpi.size(), o.sliceSamples);
-    else runWorker(c, o.sliceSamples);
+    runTaskFarm(runner, {order.begin(), order.end()}, &master, FarmOptions{}.prefetch);
   } catch (const std::exception& e) {
     std::cerr << "sgf-mc: rank " << mpi.rank() << ": " << e.what() << " (aborting the job)" << std::endl;
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
+  if (mpi.rank() == 0) progress.finish();
+  const std::vector<TaskOutcome>& outcomes = master.outcomes();
   int code = 0;
   if (mpi.rank() == 0) {
     std::vector<EventReduction> events;

@@ -1,5 +1,5 @@
 # mc: the farm (plan, store through the farm, scheduling, kill/resume) with fake tasks.
-add_library(sgf_mc_fake STATIC FakeTask.cc)
+add_library(sgf_mc_fake STATIC FakeTask.cc EnvironmentFaults.cc)
 target_link_libraries(sgf_mc_fake PUBLIC sgf_mc)
 target_include_directories(sgf_mc_fake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Where the tests find the binaries they run (FarmTestSupport.h).
@@ -125,4 +125,11 @@ add_test(NAME test_mc_packing_farm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packing_farm_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
                  ${MPIEXEC_EXECUTABLE})
 set_tests_properties(test_mc_packing_farm PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+                     ENVIRONMENT "${SGF_MC_ROOT_ENV}")
+
+# The seismic study on the farm: 1 and 2 ranks write the same files (about 20 s on 2 cores).
+add_test(NAME test_mc_seismic_farm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/seismic_farm_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
+                 ${MPIEXEC_EXECUTABLE})
+set_tests_properties(test_mc_seismic_farm PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
                      ENVIRONMENT "${SGF_MC_ROOT_ENV}")

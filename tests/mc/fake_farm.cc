@@ -1,5 +1,6 @@
 // sgf-mc-fake: the run verb of sgf-mc with FakeTask instead of the DEM task, for farm tests (kill,
-// resume, rank counts) and the scheduling benchmark. Same validation, store, farm and messages.
+// resume, rank counts) and the scheduling benchmark. Same validation, store, farm and messages, plus the
+// SGF_TEST_* faults of EnvironmentFaults.h.
 //   sgf-mc-fake CAMPAIGN.yaml [--output PATH] [--retry-failed] [--slice-steps N]
 //               [--fake-steps N] [--fake-throw I,J] [--fake-fail I,J] [--fake-step-us N] [--cost-spread]
 //               [--bench]   (print the farm's summary as JSON on rank 0: wall, compute and write seconds)
@@ -11,6 +12,7 @@
 #include <optional>
 
 #include "Campaign.h"
+#include "EnvironmentFaults.h"
 #include "Error.h"
 #include "FakeTask.h"
 #include "Farm.h"
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   app.add_flag("--cost-spread", fake.costSpread);
   app.add_flag("--bench", bench);
   CLI11_PARSE(app, argc, argv);
+  sgf::test::installEnvironmentFaults();  // the SGF_TEST_* kills and signals of the farm tests
   fake.throwIn = {throwIn.begin(), throwIn.end()};
   fake.failResultIn = {failIn.begin(), failIn.end()};
   const bool spread = fake.costSpread;
