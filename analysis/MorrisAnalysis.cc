@@ -1,7 +1,6 @@
 #include "MorrisAnalysis.h"
 
 #include <gsl/gsl_cdf.h>
-#include <gsl/gsl_rng.h>
 #include <gsl/gsl_statistics_double.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include "Error.h"
 #include "MorrisDesign.h"
 #include "RandomStream.h"
+#include "Statistics.h"
 
 namespace sgf {
 
@@ -79,19 +79,17 @@ MorrisAnalysis::MorrisAnalysis(const MorrisDesign& design, const std::vector<std
       e.muStar = gsl_stats_mean(abs.data(), 1, n);
       e.sigma = n > 1 ? gsl_stats_sd(ee.data(), 1, n) : nan;
 
-      RandomStream rng(streamSeed(settings.seed, stream::kMorrisBootstrap, static_cast<double>(k),
-                                  static_cast<std::uint64_t>(j)));
-      std::vector<double> boot(settings.resamples);
-      for (double& b : boot) {
-        double s = 0;
-        for (int m = 0; m < n; ++m) s += abs[gsl_rng_uniform_int(rng.get(), n)];
-        b = s / n;
-      }
-      e.muStarConf = settings.resamples > 1 ? z * gsl_stats_sd(boot.data(), 1, boot.size()) : nan;
-      std::sort(boot.begin(), boot.end());
-      const double tail = (1 - settings.confidenceLevel) / 2;
-      e.muStarLow = gsl_stats_quantile_from_sorted_data(boot.data(), 1, boot.size(), tail);
-      e.muStarHigh = gsl_stats_quantile_from_sorted_data(boot.data(), 1, boot.size(), 1 - tail);
+      // A resample's μ* is its plain sum over n, not GSL's running mean (which rounds differently), so
+      // the replicates, and with them the interval, keep the values they have always had.
+      const auto plainMean = [](const std::vector<double>& v) {
+        return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+      };
+      const RandomStream rng(streamSeed(settings.seed, stream::kMorrisBootstrap, static_cast<double>(k),
+                                        static_cast<std::uint64_t>(j)));
+      const BootstrapInterval boot = bootstrapInterval(abs, plainMean, settings.resamples, settings.confidenceLevel, rng);
+      e.muStarConf = z * boot.standardError;
+      e.muStarLow = boot.lo;
+      e.muStarHigh = boot.hi;
     }
   }
 }

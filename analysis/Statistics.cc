@@ -13,6 +13,7 @@
 #include <string>
 
 #include "Error.h"
+#include "RandomStream.h"
 
 namespace sgf {
 namespace {
@@ -117,16 +118,10 @@ Interval meanConfidenceInterval(const std::vector<double>& x, double level) {
   return ci;
 }
 
-BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleStatistic& statistic,
-                                    int resamples, double level, std::uint64_t seed) {
-  requireFinite(x, "bootstrapInterval");
-  requireLevel(level, "bootstrapInterval");
-  if (x.empty()) badInput("bootstrapInterval: empty sample");
-  if (resamples < 1) badInput("bootstrapInterval: the number of resamples must be at least 1");
-  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
-  // gsl_rng_set takes an unsigned long (64 bits on the platforms we build for).
-  gsl_rng_set(rng.get(), static_cast<unsigned long>(seed));
+namespace {
 
+BootstrapInterval bootstrapWith(const std::vector<double>& x, const SampleStatistic& statistic, int resamples,
+                                double level, gsl_rng* rng) {
   BootstrapInterval out;
   out.level = level;
   out.estimate = statistic(x);
@@ -134,7 +129,7 @@ BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleSt
   std::vector<double> resample(n), replicates;
   replicates.reserve(static_cast<std::size_t>(resamples));
   for (int b = 0; b < resamples; ++b) {
-    for (std::size_t i = 0; i < n; ++i) resample[i] = x[gsl_rng_uniform_int(rng.get(), n)];
+    for (std::size_t i = 0; i < n; ++i) resample[i] = x[gsl_rng_uniform_int(rng, n)];
     const double r = statistic(resample);
     if (std::isfinite(r)) replicates.push_back(r);
   }
@@ -150,6 +145,30 @@ BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleSt
   out.hi = gsl_stats_quantile_from_sorted_data(r, 1, m, 0.5 * (1 + level));
   out.standardError = m >= 2 ? gsl_stats_sd(r, 1, m) : kNaN;
   return out;
+}
+
+void requireBootstrap(const std::vector<double>& x, int resamples, double level) {
+  requireFinite(x, "bootstrapInterval");
+  requireLevel(level, "bootstrapInterval");
+  if (x.empty()) badInput("bootstrapInterval: empty sample");
+  if (resamples < 1) badInput("bootstrapInterval: the number of resamples must be at least 1");
+}
+
+}  // namespace
+
+BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleStatistic& statistic,
+                                    int resamples, double level, std::uint64_t seed) {
+  requireBootstrap(x, resamples, level);
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  // gsl_rng_set takes an unsigned long (64 bits on the platforms we build for).
+  gsl_rng_set(rng.get(), static_cast<unsigned long>(seed));
+  return bootstrapWith(x, statistic, resamples, level, rng.get());
+}
+
+BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleStatistic& statistic, int resamples,
+                                    double level, const RandomStream& rng) {
+  requireBootstrap(x, resamples, level);
+  return bootstrapWith(x, statistic, resamples, level, rng.get());
 }
 
 LogNormalFit fitLogNormal(const std::vector<double>& x) {

@@ -18,6 +18,8 @@
 
 namespace sgf {
 
+class RandomStream;
+
 struct Summary {
   std::size_t n = 0;
   double mean = 0;
@@ -70,6 +72,9 @@ struct BootstrapInterval {
 /// An empty sample or B < 1 is BadInput.
 BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleStatistic& statistic,
                                     int resamples = 2000, double level = 0.95, std::uint64_t seed = 1);
+/// The same drawing from a generator the caller seeded (a named stream of core/RandomStream.h).
+BootstrapInterval bootstrapInterval(const std::vector<double>& x, const SampleStatistic& statistic, int resamples,
+                                    double level, const RandomStream& rng);
 
 struct LogNormalFit {
   std::size_t n = 0;

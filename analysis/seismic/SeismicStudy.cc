@@ -1,11 +1,9 @@
 #include "SeismicStudy.h"
 
-#include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -13,8 +11,10 @@
 #include <sstream>
 
 #include "Error.h"
+#include "Gnuplot.h"
 #include "GroundMotion.h"
 #include "MonopileModel.h"
+#include "Statistics.h"
 
 #ifndef SGF_TURBINES_DIR
 #define SGF_TURBINES_DIR ""
@@ -44,12 +44,6 @@ std::string fixed(double x, int decimals) {
 }
 
 std::string pad(const std::string& s, std::size_t w) { return s.size() >= w ? s : std::string(w - s.size(), ' ') + s; }
-
-double quantileOf(std::vector<double> x, double p) {
-  if (x.empty()) return kNaN;
-  std::sort(x.begin(), x.end());
-  return gsl_stats_quantile_from_sorted_data(x.data(), 1, x.size(), p);
-}
 
 std::string runName(const SeismicCase& c, const SeismicTask& t) {
   switch (t.kind) {
@@ -239,7 +233,7 @@ EventReduction reduceEvent(const SeismicCase& c, std::size_t event, const std::v
       std::vector<double> v;
       for (const SeismicRunResult* x : ok) v.push_back(x->envelope[j]);
       for (std::size_t p = 0; p < c.spec.analysis.percentiles.size(); ++p)
-        r.bands[p][j] = quantileOf(v, c.spec.analysis.percentiles[p] / 100.0);
+        r.bands[p][j] = quantile(v, c.spec.analysis.percentiles[p] / 100.0);
       r.bandMean[j] = gsl_stats_mean(v.data(), 1, v.size());
     }
   }
@@ -299,9 +293,7 @@ void check(std::ofstream& f, const std::string& path) {
   if (!f) throw Error(ErrorKind::Runtime, "cannot write " + path);
 }
 
-bool haveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-// Runs `gnuplot STEM.gp` in dir; "" on success, else why.
+// Writes DIR/STEM.gp and runs gnuplot on it; "" on success, else why.
 std::string gnuplot(const std::string& dir, const std::string& stem, const std::string& script) {
   const std::string gp = dir + "/" + stem + ".gp";
   {
@@ -309,11 +301,7 @@ std::string gnuplot(const std::string& dir, const std::string& stem, const std::
     check(f, gp);
     f << script;
   }
-  const std::string cmd = "cd '" + dir + "' && gnuplot '" + stem + ".gp' > '" + stem + ".log' 2>&1";
-  if (std::system(cmd.c_str()) != 0) return "gnuplot failed on " + gp + " (see " + stem + ".log)";
-  std::error_code ec;
-  if (fs::file_size(dir + "/" + stem + ".log", ec) == 0) fs::remove(dir + "/" + stem + ".log", ec);
-  return "";
+  return runGnuplotScript(dir, stem + ".gp");
 }
 
 const char* kHeader = "set terminal pngcairo size 1100,800 font ',11'\nset grid\nset datafile separator ','\n";
@@ -367,7 +355,7 @@ std::vector<std::string> writeSeismicOutputs(const SeismicCase& c, const std::ve
     f << c.describe() << summaryTable(c, events);
   }
 
-  const bool plots = c.spec.outputs.plots && haveGnuplot();
+  const bool plots = c.spec.outputs.plots && !findOnPath("gnuplot").empty();
   if (c.spec.outputs.plots && !plots) plotMessage = "gnuplot not found on PATH: no PNGs (the CSV files are written)";
   const std::vector<double>& pct = c.spec.analysis.percentiles;
   for (std::size_t e = 0; e < events.size(); ++e) {

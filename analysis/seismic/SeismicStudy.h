@@ -3,7 +3,8 @@
 // ensemble-mean baseline and one run per ensemble realization (tasks), and their reduction across
 // realizations — envelope bands (percentiles per elevation), peak and DEL statistics, DEL_norm =
 // DEL/DEL(non-degrading) histogram — written as CSV files and gnuplot PNGs, with the summary table
-// that `sgf-mc seismic` prints. Statistics: GSL (mean, sample standard deviation, type-7 quantiles).
+// that `sgf-mc seismic` prints. Statistics: GSL (mean, sample standard deviation) and
+// analysis/Statistics.h (type-7 quantiles).
 // Calls no MPI: mc/verb_seismic.cc farms the tasks out.
 #include <cstddef>
 #include <string>

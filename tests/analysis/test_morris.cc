@@ -2,7 +2,11 @@
 // Morris's B* trajectories, Campolongo's distance and selection on hand-sized cases, exact indices of a
 // linear model, and the closed-form μ* of Sobol's g-function.
 #include <gtest/gtest.h>
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_statistics_double.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -11,6 +15,7 @@
 #include "Error.h"
 #include "MorrisAnalysis.h"
 #include "MorrisDesign.h"
+#include "RandomStream.h"
 
 namespace sgf {
 namespace {
@@ -316,6 +321,46 @@ TEST(MorrisAnalysis, BootstrapDeterministicFromSeed) {
     EXPECT_EQ(m1.effects(0, i).muStarLow, m2.effects(0, i).muStarLow);
     EXPECT_NE(m1.effects(0, i).muStarConf, m3.effects(0, i).muStarConf);
     EXPECT_EQ(m1.effects(0, i).muStar, m3.effects(0, i).muStar);  // the estimate itself has no randomness
+  }
+}
+
+// The bootstrap of μ*, written out: B resamples of the |EE| drawn from the (output, parameter)'s own
+// stream, each resample's μ* its plain sum over n; the interval the type-7 quantiles at (1 ∓ c)/2 of
+// the replicates, the half-width z_{(1+c)/2} times their standard deviation. Bit for bit.
+TEST(MorrisAnalysis, BootstrapIsThePlainMeanOfResamplesFromItsOwnStream) {
+  const std::vector<double> a{0, 1, 4.5};
+  std::vector<MorrisParameter> par{{"x0", 0, 1}, {"x1", 0, 1}, {"x2", 0, 1}};
+  const MorrisDesign d(par, {12, 4, 3});
+  std::vector<double> y;
+  for (const MorrisPoint& pt : d.points()) y.push_back(gFunction(pt.unit, a));
+  for (const double level : {0.95, 0.9, 0.683}) {
+    MorrisAnalysisSettings s;
+    s.seed = 0x9e3779b97f4a7c15ull;  // above 2^32: the stream folds it
+    s.resamples = 300;
+    s.confidenceLevel = level;
+    const MorrisAnalysis m(d, y, s);
+    for (int j = 0; j < 3; ++j) {
+      std::vector<double> abs = m.elementaryEffects(0, j);
+      ASSERT_GE(abs.size(), 2u);
+      for (double& v : abs) v = std::fabs(v);
+      const RandomStream rng(streamSeed(s.seed, stream::kMorrisBootstrap, 0.0, static_cast<std::uint64_t>(j)));
+      const int n = static_cast<int>(abs.size());
+      std::vector<double> boot(s.resamples);
+      for (double& b : boot) {
+        double sum = 0;
+        for (int k = 0; k < n; ++k) sum += abs[gsl_rng_uniform_int(rng.get(), n)];
+        b = sum / n;
+      }
+      const double z = gsl_cdf_ugaussian_Pinv(0.5 + level / 2);
+      const double conf = z * gsl_stats_sd(boot.data(), 1, boot.size());
+      std::sort(boot.begin(), boot.end());
+      const double tail = (1 - level) / 2;
+      const MorrisEffects& e = m.effects(0, j);
+      EXPECT_EQ(e.muStarConf, conf) << level << " " << j;
+      EXPECT_EQ(e.muStarLow, gsl_stats_quantile_from_sorted_data(boot.data(), 1, boot.size(), tail)) << level << " " << j;
+      EXPECT_EQ(e.muStarHigh, gsl_stats_quantile_from_sorted_data(boot.data(), 1, boot.size(), 1 - tail)) << level;
+      EXPECT_LT(e.muStarLow, e.muStarHigh);
+    }
   }
 }
 
