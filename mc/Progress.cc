@@ -69,6 +69,11 @@ void Progress::taskFailed(const std::string& what) {
   ++failedThisRun_;
   if (drawnInPlace_) out_ << "\r\033[K" << std::flush;
   log::warn("{}", what);
+}
+
+void Progress::note(const std::string& what) {
+  if (drawnInPlace_) out_ << "\r\033[K" << std::flush;
+  log::info("{}", what);
   drawnInPlace_ = false;
   draw(terminal_);
 }
