@@ -226,7 +226,7 @@ Plot csrNuPlot(const CampaignAnalysis& a) {
     PlotSeries points{covLabel(a.cov[l]), {}, {}, {}, {}, {}, PlotStyle::Points};
     double lo = INFINITY, hi = 0;
     for (const AnalyzedTest& t : a.tests)
-      if (t.covIndex == l && t.state == TestState::Liquefied && t.nu > 0) {
+      if (t.covIndex == l && t.outcome == TestOutcome::Liquefied && t.nu > 0) {
         points.x.push_back(t.nu);
         points.y.push_back(t.csr);
         lo = std::min(lo, t.nu);
@@ -292,7 +292,7 @@ Plot deltaCurves(const CampaignAnalysis& a, std::size_t cov) {
   for (std::size_t c = 0; c < C; ++c) {
     int shown = 0;
     for (const AnalyzedTest& t : a.tests) {
-      if (t.covIndex != cov || t.csaIndex != c || t.state != TestState::Liquefied || !t.thetaFitted) continue;
+      if (t.covIndex != cov || t.csaIndex != c || t.outcome != TestOutcome::Liquefied || !t.thetaFitted) continue;
       if (shown++ == perCsa) break;
       shortest = std::min(shortest, t.nu);
       longest = std::max(longest, static_cast<double>(t.delta.size()));

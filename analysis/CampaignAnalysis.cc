@@ -39,10 +39,6 @@ double meanOf(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
-NuCriterion criterionOf(const std::string& name) {
-  return name == "p_ratio" ? NuCriterion::PressureRatio : NuCriterion::Degradation;
-}
-
 }  // namespace
 
 CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions& options) {
@@ -53,7 +49,7 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
   a.nuCriterion = info.nuCriterion;
   a.cov = store.numeric("/plan/cov");
   a.csa = store.numeric("/plan/csa");
-  const NuCriterion criterion = criterionOf(info.nuCriterion);
+  const NuCriterion criterion = nuCriterionNamed(info.nuCriterion);
   const std::vector<TaskStatus> status = store.statuses();
   const std::vector<RealizationResult> results = store.realizations();
   a.tasks = status.size();
@@ -69,12 +65,8 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
       auto& level = nu.at(r.covIndex);
       if (level.size() <= static_cast<std::size_t>(r.realization)) level.resize(static_cast<std::size_t>(r.realization) + 1);
       if (status[t] == TaskStatus::Pending) continue;
-      std::vector<double> v;
-      for (const TestRecord& test : r.tests) {
-        const Criterion& k = criterion == NuCriterion::PressureRatio ? test.result.byPressure : test.result.byDegradation;
-        v.push_back(testOutcome(test, criterion) == TestOutcome::Liquefied ? k.cycles : kNaN);
-      }
-      level[static_cast<std::size_t>(r.realization)] = status[t] == TaskStatus::Failed ? std::vector<double>{} : v;
+      level[static_cast<std::size_t>(r.realization)] =
+          status[t] == TaskStatus::Failed ? std::vector<double>{} : liquefiedNu(r, criterion);
     }
     for (std::size_t l = 0; l < L; ++l)
       stopAt[l] = realizationsNeeded(nu[l], options.targetStandardError, options.minRealizations);
@@ -111,16 +103,11 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
       test.delta = x.delta;
       test.nuPressure = x.byPressure.met ? x.byPressure.cycles : kNaN;
       test.idrissT = kNaN;
-      switch (testOutcome(rec, criterion)) {
-        case TestOutcome::Liquefied: test.state = TestState::Liquefied; break;
-        case TestOutcome::Censored: test.state = TestState::Censored; break;
-        case TestOutcome::Failed: test.state = TestState::Failed; break;
-        case TestOutcome::Pending: test.state = TestState::NotRun; break;
-      }
-      const Criterion& used = criterion == NuCriterion::PressureRatio ? x.byPressure : x.byDegradation;
-      test.nu = test.state == TestState::Failed ? kNaN : used.cycles;
-      if (test.state != TestState::Failed && x.p0 > 0) p0s.push_back(x.p0);
-      if (test.state == TestState::Liquefied && test.delta.size() >= 3) {
+      const TestNu nu = testNu(rec, criterion);
+      test.outcome = nu.outcome;
+      test.nu = nu.cycles;
+      if (test.outcome != TestOutcome::Failed && x.p0 > 0) p0s.push_back(x.p0);
+      if (test.outcome == TestOutcome::Liquefied && test.delta.size() >= 3) {
         test.thetaFitted = true;
         test.theta = fitTheta(test.delta, test.nu, options.deltaFailure);
         if (options.idriss) test.idrissT = fitIdrissExponent(test.delta);
@@ -197,14 +184,14 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
       for (const AnalyzedTest& t : a.tests) {
         if (t.covIndex != l || t.csaIndex != c) continue;
         ++n.tests;
-        if (t.state == TestState::Failed || t.state == TestState::NotRun) {
+        if (t.outcome == TestOutcome::Failed || t.outcome == TestOutcome::Pending) {
           ++n.failed;
           continue;
         }
         csrs.push_back(t.csr);
         kmValues.push_back(t.nu);
-        kmCensored.push_back(t.state == TestState::Censored);
-        if (t.state == TestState::Censored) {
+        kmCensored.push_back(t.outcome == TestOutcome::Censored);
+        if (t.outcome == TestOutcome::Censored) {
           ++n.censored;
           n.censoredCap = std::max(n.censoredCap, t.nu);
           continue;
@@ -252,7 +239,7 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
       meanCsr.push_back(n.csrLiquefiedMean);
     }
     for (const AnalyzedTest& t : a.tests)
-      if (t.covIndex == l && t.state == TestState::Liquefied) {
+      if (t.covIndex == l && t.outcome == TestOutcome::Liquefied) {
         allNu.push_back(t.nu);
         allCsr.push_back(t.csr);
       }
@@ -269,7 +256,7 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
       m.nu.assign(C, kNaN);
       std::vector<double> x, y;
       for (const AnalyzedTest& test : a.tests) {
-        if (test.task != t || test.state != TestState::Liquefied) continue;
+        if (test.task != t || test.outcome != TestOutcome::Liquefied) continue;
         m.nu[test.csaIndex] = test.nu;
         if (test.thetaFitted && test.theta.identifiable) m.theta[test.csaIndex] = test.theta.theta;
         x.push_back(test.nu);
@@ -296,16 +283,6 @@ CampaignAnalysis analyzeCampaign(const StoreReader& store, const AnalysisOptions
 }
 
 namespace {
-
-double stateCode(TestState s) {
-  switch (s) {
-    case TestState::Liquefied: return 1;
-    case TestState::Censored: return 2;
-    case TestState::Failed: return 3;
-    case TestState::NotRun: return 0;
-  }
-  return 0;
-}
 
 double pValue(const NormalityTest& t) { return t.valid ? t.pValue : kNaN; }
 
@@ -448,7 +425,7 @@ std::vector<ResultTable> analysisTables(const CampaignAnalysis& a) {
              {"theta_residual", "-"}, {"theta_log_se", "-"}, {"theta_identifiable", "-"}, {"idriss_t", "-"}})
       t.addColumn(c, u);
     for (const AnalyzedTest& x : a.tests)
-      t.rows.push_back({double(x.task), x.cov, double(x.realization), 100 * x.csa, stateCode(x.state), x.nu,
+      t.rows.push_back({double(x.task), x.cov, double(x.realization), 100 * x.csa, double(int(x.outcome)), x.nu,
                         x.nuPressure, x.csr, double(x.cyclesRun), x.thetaFitted ? x.theta.theta : kNaN,
                         x.thetaFitted ? x.theta.residual : kNaN, x.thetaFitted ? x.theta.logThetaStdError : kNaN,
                         x.thetaFitted ? double(x.theta.identifiable) : kNaN, x.idrissT});

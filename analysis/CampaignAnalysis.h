@@ -21,6 +21,7 @@
 #include "Normality.h"
 #include "ResultTable.h"
 #include "Statistics.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -35,15 +36,13 @@ struct AnalysisOptions {
   std::size_t minRealizations = 5; // and sample.min_realizations
 };
 
-enum class TestState { Liquefied, Censored, Failed, NotRun };
-
 /// One cyclic test of the store, with its θ fit.
 struct AnalyzedTest {
   std::size_t task = 0, covIndex = 0, csaIndex = 0;
   std::int64_t realization = 0;
   double cov = 0, csa = 0;        // csa as a fraction (0.002 = 0.2 %)
-  TestState state = TestState::NotRun;
-  double nu = 0;                  // N_U (criterion of the campaign) when liquefied; cycles run when censored
+  TestOutcome outcome = TestOutcome::Pending;
+  double nu = 0;                  // testNu: N_U when liquefied, cycles run when censored, NaN when failed
   double nuPressure = 0;          // N_U by p ≤ 0.05·p0 (NaN when not met)
   double csr = 0;
   int cyclesRun = 0;

@@ -9,6 +9,7 @@
 
 #include "DegradationFit.h"
 #include "Store.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -28,6 +29,7 @@ double mean(const std::vector<double>& v) {
 std::string campaignSummary(const StoreReader& store) {
   const std::vector<RealizationResult> results = store.realizations();
   const std::vector<TaskStatus> status = store.statuses();
+  const NuCriterion criterion = nuCriterionNamed(store.info().nuCriterion);
   std::map<std::pair<double, double>, Cell> cells;  // (COV, CSA)
   int failedTasks = 0;
   for (std::size_t t = 0; t < results.size(); ++t) {
@@ -39,18 +41,19 @@ std::string campaignSummary(const StoreReader& store) {
     for (const TestRecord& test : r.tests) {
       Cell& c = cells[{r.cov, test.amplitude}];
       const CyclicTestResult& x = test.result;
-      if (!test.failure.empty()) {
+      const TestNu n = testNu(test, criterion);
+      if (n.outcome == TestOutcome::Failed) {
         ++c.failed;
         continue;
       }
       c.csr.push_back(x.csr);
-      if (!x.byDegradation.met) {
+      if (!n.liquefied()) {
         ++c.censored;
         continue;
       }
       ++c.liquefied;
-      c.nu.push_back(x.byDegradation.cycles);
-      const ThetaFit fit = fitTheta(x.delta, x.byDegradation.cycles);
+      c.nu.push_back(n.cycles);
+      const ThetaFit fit = fitTheta(x.delta, n.cycles);
       if (fit.identifiable) c.theta.push_back(fit.theta);
     }
   }
@@ -69,7 +72,8 @@ std::string campaignSummary(const StoreReader& store) {
     os << line;
   }
   if (failedTasks) os << "  " << failedTasks << " realization(s) failed before testing: `sgf-mc status` lists why\n";
-  os << "  (N_U: cycles to δ ≤ δ_f, interpolated, over the liquefied tests only; censored tests reached the\n"
+  os << "  (N_U: cycles to " << (criterion == NuCriterion::PressureRatio ? "p ≤ ratio·p0" : "δ ≤ δ_f, interpolated")
+     << ", over the liquefied tests only; censored tests reached the\n"
         "   cycle cap or stopped after the other criterion; θ over the tests whose fit is identifiable)\n";
   return os.str();
 }

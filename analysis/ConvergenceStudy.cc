@@ -16,6 +16,7 @@
 #include "Gnuplot.h"
 #include "Statistics.h"
 #include "Store.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -131,20 +132,19 @@ ConvergenceAnalysis analyzeConvergence(const StoreReader& store, const CampaignS
           continue;
         }
         const TestRecord& rec = rows[t].tests[k];
-        const TestOutcome o = testOutcome(rec, spec.test.nuCriterion);
-        if (o == TestOutcome::Failed || o == TestOutcome::Pending) {
+        const TestNu n = testNu(rec, spec.test.nuCriterion);
+        if (n.outcome == TestOutcome::Failed || n.outcome == TestOutcome::Pending) {
           ++d.failed;
           continue;
         }
         d.csr.push_back(rec.result.csr);
         d.csrOf[s] = rec.result.csr;
-        if (o == TestOutcome::Censored) {
+        if (n.outcome == TestOutcome::Censored) {
           ++d.censored;
           continue;
         }
         ++d.liquefied;
-        const double nu = spec.test.nuCriterion == NuCriterion::PressureRatio ? rec.result.byPressure.cycles
-                                                                               : rec.result.byDegradation.cycles;
+        const double nu = n.cycles;
         d.nu.push_back(nu);
         d.nuOf[s] = nu;
         d.delta.push_back(rec.result.delta);

@@ -83,15 +83,15 @@ std::vector<double> GaussNewtonCalibration::residuals(const PointResult& result)
   for (std::size_t j = 0; j < targets.size(); ++j) {
     const CalibrationTarget& t = targets[j];
     const TargetResult& x = result.targets[j];
-    const bool usable = x.outcome == TargetOutcome::Liquefied ||
-                        (x.outcome == TargetOutcome::Censored && settings_.censored == CensoredPolicy::AsCap);
+    const bool usable = x.outcome == TestOutcome::Liquefied ||
+                        (x.outcome == TestOutcome::Censored && settings_.censored == CensoredPolicy::AsCap);
     if (t.weight > 0) {
       const double d = std::log(x.cycles) - std::log(t.cycles);
       r.push_back(usable && x.cycles > 0 && std::isfinite(d) ? std::sqrt(t.weight) * d : std::sqrt(t.weight * penalty));
     }
     if (t.csrWeight > 0) {
       const double e = (x.csr - t.csr) / t.csr;
-      r.push_back(x.outcome != TargetOutcome::Failed && std::isfinite(e) ? std::sqrt(t.csrWeight) * e
+      r.push_back(x.outcome != TestOutcome::Failed && std::isfinite(e) ? std::sqrt(t.csrWeight) * e
                                                                            : std::sqrt(t.csrWeight * penalty));
     }
   }

@@ -10,6 +10,7 @@
 #include "Error.h"
 #include "Gnuplot.h"
 #include "Store.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -78,22 +79,20 @@ MorrisCampaignAnalysis analyzeMorrisCampaign(const StoreReader& store, const Cam
           continue;
         }
         const TestRecord& rec = results[t].tests[c];
-        const TestOutcome o = testOutcome(rec, spec.test.nuCriterion);
-        if (o == TestOutcome::Failed) {
+        const TestNu n = testNu(rec, spec.test.nuCriterion);
+        if (n.outcome == TestOutcome::Failed) {
           ++a.testsFailed;
           nuOk[c] = csrOk[c] = false;
           continue;
         }
         csr[c] += rec.result.csr / static_cast<double>(S);
-        if (o != TestOutcome::Liquefied) {
+        if (!n.liquefied()) {
           ++a.testsCensored;
           nuOk[c] = false;
           continue;
         }
-        const Criterion& k =
-            spec.test.nuCriterion == NuCriterion::PressureRatio ? rec.result.byPressure : rec.result.byDegradation;
-        nu[c] += k.cycles / static_cast<double>(S);
-        lognu[c] += std::log10(k.cycles) / static_cast<double>(S);
+        nu[c] += n.cycles / static_cast<double>(S);
+        lognu[c] += std::log10(n.cycles) / static_cast<double>(S);
       }
     }
     if (!complete) continue;

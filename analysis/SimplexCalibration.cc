@@ -211,8 +211,8 @@ double SimplexCalibration::objective(const PointResult& result, std::vector<doub
   for (std::size_t j = 0; j < targets_.size(); ++j) {
     const CalibrationTarget& t = targets_[j];
     const TargetResult& r = result.targets[j];
-    const bool usable = r.outcome == TargetOutcome::Liquefied ||
-                        (r.outcome == TargetOutcome::Censored && settings_.censored == CensoredPolicy::AsCap);
+    const bool usable = r.outcome == TestOutcome::Liquefied ||
+                        (r.outcome == TestOutcome::Censored && settings_.censored == CensoredPolicy::AsCap);
     double term = 0;
     if (t.weight > 0) {
       const double d = std::log(r.cycles) - std::log(t.cycles);
@@ -220,7 +220,7 @@ double SimplexCalibration::objective(const PointResult& result, std::vector<doub
     }
     if (t.csrWeight > 0) {
       const double e = (r.csr - t.csr) / t.csr;
-      term += r.outcome != TargetOutcome::Failed && std::isfinite(e) ? t.csrWeight * e * e : t.csrWeight * penalty;
+      term += r.outcome != TestOutcome::Failed && std::isfinite(e) ? t.csrWeight * e * e : t.csrWeight * penalty;
     }
     if (!std::isfinite(term)) term = (t.weight + t.csrWeight) * penalty;
     if (terms) (*terms)[j] = term;

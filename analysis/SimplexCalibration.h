@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "TestOutcome.h"
+
 namespace sgf {
 
 struct CalibrationParameter {
@@ -37,11 +39,9 @@ struct CalibrationTarget {
   double csrWeight = 0;    // c_j ≥ 0 on the squared relative CSR error
 };
 
-enum class TargetOutcome { Liquefied, Censored, Failed };
-
-/// One DEM test of one target at one parameter point.
+/// One DEM test of one target at one parameter point (its outcome is liquefied, censored or failed).
 struct TargetResult {
-  TargetOutcome outcome = TargetOutcome::Failed;
+  TestOutcome outcome = TestOutcome::Failed;
   double cycles = 0;  // N_U when Liquefied; the cycle cap (a lower bound of N_U) when Censored; NaN or ≤ 0: as Failed
   double csr = 0;     // CSR = q_max,1/σ0 of the test (needed only by targets with csrWeight > 0; NaN if unknown)
 };

@@ -11,6 +11,7 @@ add_library(sgf_core STATIC
   RandomPacking.cc
   RealizationResult.cc
   RandomStream.cc
+  TestOutcome.cc
 )
 target_include_directories(sgf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sgf_core PUBLIC sgf_options Eigen3::Eigen GSL::gsl PRIVATE METIS::METIS OpenMP::OpenMP_CXX)

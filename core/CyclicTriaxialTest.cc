@@ -28,8 +28,10 @@ void CycleTracker::add(double time, double q, double p, double strain) {
   current_.pEnd = p;
   current_.strainMax = std::max(current_.strainMax, strain);
   current_.strainMin = std::min(current_.strainMin, strain);
-  if (!strain_.met && current_.strainMax - current_.strainMin >= doubleAmplitude_) strain_.met = true;
-  strain_.cycles = time * frequency_;
+  if (!strain_.met) {
+    strain_.met = current_.strainMax - current_.strainMin >= doubleAmplitude_;
+    strain_.cycles = time * frequency_;
+  }
   if (!pressure_.met && p <= pressureRatio_ * p0_) {
     pressure_.met = true;
     pressure_.cycles = time * frequency_;

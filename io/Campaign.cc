@@ -1109,6 +1109,9 @@ const char* toString(TimeScaling t) {
   return "?";
 }
 const char* toString(NuCriterion c) { return c == NuCriterion::Degradation ? "delta" : "p_ratio"; }
+NuCriterion nuCriterionNamed(const std::string& name) {
+  return name == "p_ratio" ? NuCriterion::PressureRatio : NuCriterion::Degradation;
+}
 const char* toString(InertialAction a) { return a == InertialAction::Warn ? "warn" : "fail"; }
 const char* toString(ConsolidationMode m) { return m == ConsolidationMode::AsIs ? "as_is" : "reconsolidate"; }
 

@@ -18,6 +18,7 @@
 #include "PackingText.h"
 #include "ParticleSizeDistribution.h"
 #include "SampleGenerator.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -33,10 +34,10 @@ std::string representativenessWarning(double particles);  // "" at or above kRep
 inline constexpr int kCampaignSchemaVersion = 1;
 
 // CellPolicy and SizeBasis are core's (SampleGenerator.h), StiffnessLaw and StiffnessCombination
-// core's too (CundallStrack.h): the spec speaks the engine's language where the engine has a word.
+// core's too (CundallStrack.h), and NuCriterion (TestOutcome.h): the spec speaks the engine's language
+// where the engine has a word.
 enum class CampaignType { Sweep, Morris, Calibrate, Convergence };  // a COV × realization grid, or parameter points
 enum class TimeScaling { None, Frequency, Density };
-enum class NuCriterion { Degradation, PressureRatio };       // which criterion defines N_U
 enum class InertialAction { Warn, Fail };
 
 /// A particle size distribution: sieve sizes and mass percent finer, fine to coarse.
@@ -358,6 +359,8 @@ const char* yamlName(SizeBasis b);
 const char* toString(CampaignType t);
 const char* toString(TimeScaling t);
 const char* toString(NuCriterion c);
+/// The inverse of toString(NuCriterion), as a store's nu_criterion attribute holds it.
+NuCriterion nuCriterionNamed(const std::string& name);
 const char* toString(InertialAction a);
 const char* toString(ConsolidationMode m);
 const char* toString(StiffnessLaw l);

@@ -25,6 +25,7 @@
 
 #include "CampaignStoreCheck.h"
 #include "Hdf5.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -580,25 +581,6 @@ const char* toString(TaskStatus s) {
   return "?";
 }
 
-const char* toString(TestOutcome o) {
-  switch (o) {
-    case TestOutcome::Pending: return "pending";
-    case TestOutcome::Liquefied: return "liquefied";
-    case TestOutcome::Censored: return "censored";
-    case TestOutcome::Failed: return "failed";
-  }
-  return "?";
-}
-
-TestOutcome testOutcome(const TestRecord& test, NuCriterion criterion) {
-  if (!test.failure.empty()) return TestOutcome::Failed;
-  const CyclicTestResult& r = test.result;
-  bool met = false;
-  if (r.control == CyclicControl::Stress) met = r.byStrain.met;
-  else met = criterion == NuCriterion::PressureRatio ? r.byPressure.met : r.byDegradation.met;
-  return met ? TestOutcome::Liquefied : TestOutcome::Censored;
-}
-
 StopReason stopReasonCode(const std::string& reason) {
   if (reason.empty()) return StopReason::None;
   if (reason == "both criteria") return StopReason::BothCriteria;
@@ -1054,7 +1036,7 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
     nuPMet[j] = x.byPressure.met;
     nuS[j] = x.byStrain.cycles;
     nuSMet[j] = x.byStrain.met;
-    outcome[j] = static_cast<std::int8_t>(testOutcome(tr, criterion));
+    outcome[j] = static_cast<std::int8_t>(testNu(tr, criterion).outcome);
     control[j] = x.control == CyclicControl::Stress ? 1 : 0;
     csr[j] = x.csr;
     csa[j] = x.csa;

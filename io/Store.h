@@ -55,16 +55,11 @@ inline constexpr int kStoreSchemaVersion = 3;
 inline constexpr int kStoreOldestSchemaVersion = 2;
 inline constexpr std::size_t kStoreReasonLength = 256;  // bytes of every fixed-length string cell
 
+// A test's outcome, /tests/outcome, is core's TestOutcome (TestOutcome.h), written through testNu.
 enum class TaskStatus : std::int8_t { Pending = 0, Done = 1, Failed = 2 };
-enum class TestOutcome : std::int8_t { Pending = 0, Liquefied = 1, Censored = 2, Failed = 3 };
 enum class StopReason : std::int8_t { None = 0, BothCriteria = 1, AfterFirstCriterion = 2, CycleCap = 3, Other = 4 };
 
 const char* toString(TaskStatus s);
-const char* toString(TestOutcome o);
-
-/// Liquefied when the criterion that defines N_U (the campaign's choice; (a') under stress control)
-/// is met, censored when not, failed when the test carries a failure.
-TestOutcome testOutcome(const TestRecord& test, NuCriterion criterion);
 StopReason stopReasonCode(const std::string& reason);
 std::string stopReasonText(StopReason code);
 

@@ -17,6 +17,7 @@
 #include "GaussNewtonCalibration.h"
 #include "SimplexCalibration.h"
 #include "Store.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -77,24 +78,22 @@ PointResult pointResult(const CampaignSpec& spec, const std::vector<RealizationR
       const std::size_t t = slot * S + s;
       if (status[t] != TaskStatus::Done || c >= rows[t].tests.size()) continue;
       const TestRecord& rec = rows[t].tests[c];
-      const TestOutcome o = testOutcome(rec, spec.test.nuCriterion);
-      if (o == TestOutcome::Failed || o == TestOutcome::Pending) continue;
-      const Criterion& k =
-          spec.test.nuCriterion == NuCriterion::PressureRatio ? rec.result.byPressure : rec.result.byDegradation;
-      if (!(k.cycles > 0)) continue;
-      logSum += std::log(k.cycles);
+      const TestNu n = testNu(rec, spec.test.nuCriterion);
+      if (n.outcome == TestOutcome::Failed || n.outcome == TestOutcome::Pending) continue;
+      if (!(n.cycles > 0)) continue;
+      logSum += std::log(n.cycles);
       csrSum += rec.result.csr;
       ++used;
-      liquefied += o == TestOutcome::Liquefied;
+      liquefied += n.liquefied();
     }
     TargetResult r;
     if (used == 0) {
-      r.outcome = TargetOutcome::Failed;
+      r.outcome = TestOutcome::Failed;
       r.cycles = NAN;
       r.csr = NAN;
     } else {
       // One censored seed makes the point's N_U a lower bound: the campaign's censored policy decides.
-      r.outcome = liquefied == used ? TargetOutcome::Liquefied : TargetOutcome::Censored;
+      r.outcome = liquefied == used ? TestOutcome::Liquefied : TestOutcome::Censored;
       r.cycles = std::exp(logSum / used);
       r.csr = csrSum / used;
     }
@@ -172,7 +171,7 @@ void writeReport(const CampaignSpec& spec, const CalibrationResult& r) {
       first{"start", {}, {}, {}, {}, {}, PlotStyle::LinesPoints};
   for (std::size_t j = 0; j < targets.size(); ++j) {
     md << "| " << num(100 * targets[j].csa) << " | " << num(targets[j].cycles) << " | "
-       << num(best.result.targets[j].cycles) << (best.result.targets[j].outcome == TargetOutcome::Censored ? " (censored)" : "")
+       << num(best.result.targets[j].cycles) << (best.result.targets[j].outcome == TestOutcome::Censored ? " (censored)" : "")
        << " | " << (targets[j].csr > 0 ? num(targets[j].csr, 3) : std::string("–")) << " | "
        << num(best.result.targets[j].csr, 3) << " |\n";
     tgt.x.push_back(100 * targets[j].csa);
@@ -307,8 +306,8 @@ int runCalibration(const CampaignSpec& spec, const TaskFactory& factory, const F
     for (std::size_t i = 0; i < np; ++i) o << " " << c.parameters[i].name << " " << num(e.parameters[i]);
     o << " -> N_U";
     for (const TargetResult& t : e.result.targets)
-      o << " " << (t.outcome == TargetOutcome::Failed ? std::string("failed")
-                                                       : num(t.cycles, 3) + (t.outcome == TargetOutcome::Censored ? "+" : ""));
+      o << " " << (t.outcome == TestOutcome::Failed ? std::string("failed")
+                                                     : num(t.cycles, 3) + (t.outcome == TestOutcome::Censored ? "+" : ""));
     o << " (targets";
     for (const CalibrationTargetSpec& t : c.targets) o << " " << num(t.cycles, 3);
     o << "), CSR";

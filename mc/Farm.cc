@@ -35,6 +35,7 @@
 #include "Error.h"
 #include "Progress.h"
 #include "Store.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -108,16 +109,6 @@ struct Outcome {
   double wallSeconds = 0;
   std::vector<double> nu;             // per CSA: N_U when liquefied, else NaN; empty for a failed task
 };
-
-// N_U per CSA of a finished realization, as the stopping rule reads it (NaN: not liquefied).
-std::vector<double> liquefiedNu(const RealizationResult& r, NuCriterion criterion) {
-  std::vector<double> nu;
-  for (const TestRecord& t : r.tests) {
-    const Criterion& k = criterion == NuCriterion::PressureRatio ? t.result.byPressure : t.result.byDegradation;
-    nu.push_back(testOutcome(t, criterion) == TestOutcome::Liquefied ? k.cycles : NAN);
-  }
-  return nu;
-}
 
 // sample.target_standard_error on rank 0: the finished realizations per COV level, and the levels the
 // rule has stopped (analysis/StoppingRule.h; the analysis applies the same rule to the store).

@@ -17,6 +17,7 @@
 #include "Gnuplot.h"
 #include "PackingText.h"
 #include "RealizationRun.h"
+#include "TestOutcome.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
@@ -57,9 +58,10 @@ void plot(const std::string& dir, const TestRecord& t, std::size_t index) {
         << 1 - r.pEnd / p0 << '\n';
     }
   }
-  const Criterion& a = t.result.control == CyclicControl::Stress ? t.result.byStrain : t.result.byDegradation;
+  const TestNu n = testNu(t, NuCriterion::Degradation);
   char nu[64];
-  std::snprintf(nu, sizeof nu, a.met ? "N_U = %.3g" : "N_U > %.3g (censored)", a.cycles);
+  if (n.outcome == TestOutcome::Failed) std::snprintf(nu, sizeof nu, "failed");
+  else std::snprintf(nu, sizeof nu, n.liquefied() ? "N_U = %.3g" : "N_U > %.3g (censored)", n.cycles);
   const double cycles = std::max<double>(1, static_cast<double>(t.result.cycles.size()));
   std::ofstream g(base + ".gp");
   g << "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10'\n"

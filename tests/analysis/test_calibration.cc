@@ -53,13 +53,13 @@ struct Model {
         TargetResult t;
         const double n = cycles(x[0], x[1], csa);
         if (x[1] > failAbove) {
-          t.outcome = TargetOutcome::Failed;
+          t.outcome = TestOutcome::Failed;
           t.cycles = std::numeric_limits<double>::quiet_NaN();
         } else if (n > cap) {
-          t.outcome = TargetOutcome::Censored;
+          t.outcome = TestOutcome::Censored;
           t.cycles = cap;
         } else {
-          t.outcome = TargetOutcome::Liquefied;
+          t.outcome = TestOutcome::Liquefied;
           t.cycles = n;
         }
         r.targets.push_back(t);
@@ -148,8 +148,8 @@ TEST(SimplexCalibration, ObjectiveByHand) {
   const double e = std::exp(1.0);
   // a: N = 10e → (ln e)² = 1; b: N = 100/e² → 2·(−2)² = 8; c: censored at 50e³ → 0.5·3² = 4.5 as the cap,
   // and CSR 0.33 against 0.3 → 4·0.1² = 0.04.
-  PointResult r{{{TargetOutcome::Liquefied, 10 * e, 0}, {TargetOutcome::Liquefied, 100 / (e * e), 0},
-                 {TargetOutcome::Censored, 50 * e * e * e, 0.33}}};
+  PointResult r{{{TestOutcome::Liquefied, 10 * e, 0}, {TestOutcome::Liquefied, 100 / (e * e), 0},
+                 {TestOutcome::Censored, 50 * e * e * e, 0.33}}};
   std::vector<double> terms;
   EXPECT_NEAR(asCap.objective(r, &terms), 1 + 8 + 4.54, 1e-12);
   EXPECT_NEAR(terms[0], 1, 1e-12);
@@ -157,10 +157,10 @@ TEST(SimplexCalibration, ObjectiveByHand) {
   EXPECT_NEAR(terms[2], 4.54, 1e-12);
   EXPECT_NEAR(penalised.objective(r), 1 + 8 + 0.5 * 100 + 0.04, 1e-12);
   // A failed test costs its weights × the penalty (its CSR unknown too); NaN cycles count as failed.
-  r.targets[0] = {TargetOutcome::Failed, 0, 0};
-  r.targets[2] = {TargetOutcome::Failed, 0, 0};
+  r.targets[0] = {TestOutcome::Failed, 0, 0};
+  r.targets[2] = {TestOutcome::Failed, 0, 0};
   EXPECT_NEAR(asCap.objective(r), 100 + 8 + (0.5 + 4) * 100, 1e-12);
-  r.targets[0] = {TargetOutcome::Liquefied, std::numeric_limits<double>::quiet_NaN(), 0};
+  r.targets[0] = {TestOutcome::Liquefied, std::numeric_limits<double>::quiet_NaN(), 0};
   EXPECT_NEAR(asCap.objective(r), 100 + 8 + 450, 1e-12);
 }
 
@@ -180,8 +180,8 @@ TEST(SimplexCalibration, FailuresAndCensoringStayFinite) {
   expectInside(r);
   int failed = 0, censored = 0;
   for (const CalibrationEvaluation& e : r.history) {
-    failed += e.result.targets[0].outcome == TargetOutcome::Failed;
-    censored += e.result.targets[2].outcome == TargetOutcome::Censored;
+    failed += e.result.targets[0].outcome == TestOutcome::Failed;
+    censored += e.result.targets[2].outcome == TestOutcome::Censored;
   }
   EXPECT_GT(failed, 0);
   EXPECT_GT(censored, 0);
@@ -293,11 +293,11 @@ TEST(SimplexCalibration, RejectsBadSettings) {
 
 TEST(EvaluationCache, KeysAreBitwise) {
   EvaluationCache c;
-  c.insert({0.1 + 0.2}, PointResult{{{TargetOutcome::Liquefied, 7, 0}}});
+  c.insert({0.1 + 0.2}, PointResult{{{TestOutcome::Liquefied, 7, 0}}});
   EXPECT_EQ(c.find({0.3}), nullptr);  // 0.1 + 0.2 is not the double 0.3
   ASSERT_NE(c.find({0.1 + 0.2}), nullptr);
   EXPECT_EQ(c.find({0.1 + 0.2})->targets[0].cycles, 7);
-  c.insert({0.1 + 0.2}, PointResult{{{TargetOutcome::Liquefied, 9, 0}}});  // an existing entry is kept
+  c.insert({0.1 + 0.2}, PointResult{{{TestOutcome::Liquefied, 9, 0}}});  // an existing entry is kept
   EXPECT_EQ(c.find({0.1 + 0.2})->targets[0].cycles, 7);
   EXPECT_EQ(c.size(), 1u);
 }

@@ -61,6 +61,32 @@ TEST(CycleTracker, PressureMetInCycleOneAndDegradationNeverInCycleOne) {
   EXPECT_NEAR(t.byDegradation().cycles, 1 + 0.95 / 0.99, 1e-3);
 }
 
+TEST(CycleTracker, DoubleAmplitudeStrainGivesNUWhereItIsFirstReached) {
+  // ε_zz = 0.01·N·sin(2πft) in cycle N: after the peak of 0.03 in cycle 3, the double amplitude reaches
+  // 5 % where ε_zz = −0.02, at 2.5 + asin(2/3)/2π = 2.6161 cycles; the test runs on to 6 cycles, and the
+  // cycles after the crossing do not move N_U.
+  CycleTracker t(kF, 1e5, 0.05, 0.05);
+  t.trackStrain(0.05);
+  const int perCycle = 200;
+  for (int k = 1; k <= 6 * perCycle; ++k) {
+    const double time = k / (perCycle * kF);
+    const int cycle = (k - 1) / perCycle + 1;
+    t.add(time, 5e4 * std::sin(2 * M_PI * kF * time), 1e5, 0.01 * cycle * std::sin(2 * M_PI * kF * time));
+  }
+  t.finish();
+  EXPECT_TRUE(t.byStrain().met);
+  EXPECT_NEAR(t.byStrain().cycles, 2.5 + std::asin(2.0 / 3) / (2 * M_PI), 1.0 / perCycle);
+  // Never reached: censored at the cycles run.
+  CycleTracker small(kF, 1e5, 0.05, 0.05);
+  small.trackStrain(0.05);
+  for (int k = 1; k <= 3 * perCycle; ++k) {
+    const double time = k / (perCycle * kF);
+    small.add(time, 5e4 * std::sin(2 * M_PI * kF * time), 1e5, 0.01 * std::sin(2 * M_PI * kF * time));
+  }
+  EXPECT_FALSE(small.byStrain().met);
+  EXPECT_NEAR(small.byStrain().cycles, 3.0, 1e-12);
+}
+
 // A consolidated sample of 400 particles, shared by the physics tests below (prepared once).
 const Engine& sample(double e0) {
   static std::map<double, Engine> cache;

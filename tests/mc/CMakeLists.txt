@@ -90,6 +90,14 @@ add_dependencies(test_mc_points sgf-mc-fake)
 gtest_discover_tests(test_mc_points PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
                      DISCOVERY_TIMEOUT 30)
 
+# A stress-controlled campaign (fake tasks) through every reader of N_U: store, stopping rule, analysis,
+# Morris, calibration and convergence all read criterion (a′).
+add_executable(test_mc_stress_control_nu test_stress_control_nu.cc)
+target_link_libraries(test_mc_stress_control_nu PRIVATE sgf_mc_fake GTest::gtest GTest::gtest_main)
+add_dependencies(test_mc_stress_control_nu sgf-mc-fake)
+gtest_discover_tests(test_mc_stress_control_nu PROPERTIES LABELS mpi PROCESSORS 2 ENVIRONMENT "${SGF_MC_ROOT_ENV}"
+                     DISCOVERY_TIMEOUT 30)
+
 # sample.target_standard_error: the rule, and the farm stopping levels at 1 and 3 ranks.
 add_executable(test_mc_stopping test_stopping.cc)
 target_link_libraries(test_mc_stopping PRIVATE sgf_mc_fake GTest::gtest GTest::gtest_main)

@@ -156,6 +156,11 @@ class FakeTask final : public Task {
         y.csr = 1.0 - 0.3 * std::log10(std::min(nu, cap));
         t.failure.clear();
       }
+      if (config_.stressControl) {
+        y.control = CyclicControl::Stress;
+        y.byStrain = y.byDegradation;
+        y.byDegradation = {false, static_cast<double>(y.cycles.size())};
+      }
       r.tests.push_back(t);
     }
     if (config_.failResultIn.count(key_.index)) r.failure = "fake physical failure: e0 out of reach";

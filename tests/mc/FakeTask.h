@@ -16,6 +16,9 @@ struct FakeConfig {
   std::set<std::size_t> failResultIn;  // tasks that finish with result().failure set
   std::uint64_t stepMicros = 0;        // busy wall time per step [µs]
   bool costSpread = false;             // expectedCost varies with the task (scheduling tests)
+  // Stress-controlled tests: the N_U drawn goes to criterion (a′), and (a) is censored at the cycles run,
+  // as δ stays near 1 under stress control; everything else is drawn as under strain control.
+  bool stressControl = false;
 };
 
 TaskFactory fakeTaskFactory(const FakeConfig& config);

@@ -2,6 +2,7 @@
 // resume, rank counts) and the scheduling benchmark. Same validation, store, farm and messages.
 //   sgf-mc-fake CAMPAIGN.yaml [--output PATH] [--retry-failed] [--slice-steps N]
 //               [--fake-steps N] [--fake-throw I,J] [--fake-fail I,J] [--fake-step-us N] [--cost-spread]
+//               [--fake-stress]   (stress-controlled tests: N_U by criterion (a′))
 //               [--bench]   (print the farm's summary as JSON on rank 0: wall, compute and write seconds)
 #include <mpi.h>
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--fake-fail", failIn)->delimiter(',')->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--fake-step-us", fake.stepMicros);
   app.add_flag("--cost-spread", fake.costSpread);
+  app.add_flag("--fake-stress", fake.stressControl);
   app.add_flag("--bench", bench);
   CLI11_PARSE(app, argc, argv);
   fake.throwIn = {throwIn.begin(), throwIn.end()};

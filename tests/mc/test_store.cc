@@ -147,7 +147,8 @@ TEST(Store, ATaskReadsBackAsItWasProducedAndStatusComesLast) {
   // Outcomes: liquefied when criterion (a) is met, failed when the test failed.
   const std::vector<double> outcome = r.numeric("/tests/outcome");
   for (std::size_t j = 0; j < produced.tests.size(); ++j)
-    EXPECT_EQ(static_cast<int>(outcome[5 * 2 + j]), static_cast<int>(testOutcome(produced.tests[j], NuCriterion::Degradation)));
+    EXPECT_EQ(static_cast<int>(outcome[5 * 2 + j]),
+              static_cast<int>(testNu(produced.tests[j], NuCriterion::Degradation).outcome));
   // Padding past cycles_run is NaN.
   const std::vector<double> pEnd = r.numeric("/cycles/p_end");
   const std::size_t n = produced.tests[0].result.cycles.size();
