@@ -21,6 +21,7 @@
 #include "Plan.h"
 #include "StoppingRule.h"
 #include "Store.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 namespace {
@@ -56,6 +57,47 @@ std::vector<double> nuRead(const RealizationResult& r, bool byStrain) {
     v.push_back(liquefied ? (byStrain ? x.byStrain.cycles : x.byDegradation.cycles) : NAN);
   }
   return v;
+}
+
+TEST(StressControlNu, TestNuReadsTheCriterionOfTheControl) {
+  TestRecord t;
+  t.result.byDegradation = {true, 4.25};
+  t.result.byPressure = {true, 5.5};
+  t.result.byStrain = {false, 9};
+  const TestNu a = testNu(t, NuCriterion::Degradation), b = testNu(t, NuCriterion::PressureRatio);
+  EXPECT_EQ(a.criterion, LiquefactionCriterion::Degradation);
+  EXPECT_EQ(a.outcome, TestOutcome::Liquefied);
+  EXPECT_EQ(a.cycles, 4.25);
+  EXPECT_EQ(b.criterion, LiquefactionCriterion::PressureRatio);
+  EXPECT_EQ(b.cycles, 5.5);
+  // Under stress control (a′) gives N_U whatever the campaign chose: here not met, censored at 9 cycles.
+  t.result.control = CyclicControl::Stress;
+  for (NuCriterion c : {NuCriterion::Degradation, NuCriterion::PressureRatio}) {
+    const TestNu s = testNu(t, c);
+    EXPECT_EQ(s.criterion, LiquefactionCriterion::DoubleAmplitudeStrain);
+    EXPECT_EQ(s.outcome, TestOutcome::Censored);
+    EXPECT_EQ(s.cycles, 9);
+  }
+  t.result.byStrain = {true, 7.5};
+  EXPECT_EQ(testNu(t, NuCriterion::Degradation).cycles, 7.5);
+  EXPECT_TRUE(testNu(t, NuCriterion::Degradation).liquefied());
+  // A failed test's partial result gives no N_U.
+  t.failure = "time step collapsed";
+  const TestNu f = testNu(t, NuCriterion::Degradation);
+  EXPECT_EQ(f.outcome, TestOutcome::Failed);
+  EXPECT_TRUE(std::isnan(f.cycles));
+  EXPECT_EQ(static_cast<int>(f.outcome), 3) << "the store's code";
+  t.result = {};
+  t.failure.clear();
+  t.result.byStrain = {true, 7.5};
+  t.result.control = CyclicControl::Stress;
+  RealizationResult r;
+  r.tests = {t, t};
+  r.tests[1].result.byStrain.met = false;
+  const std::vector<double> nu = liquefiedNu(r, NuCriterion::Degradation);
+  ASSERT_EQ(nu.size(), 2u);
+  EXPECT_EQ(nu[0], 7.5);
+  EXPECT_TRUE(std::isnan(nu[1]));
 }
 
 std::string sweepText() {
