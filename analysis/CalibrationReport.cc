@@ -78,7 +78,7 @@ void writeCalibrationReport(const CampaignSpec& spec, const CalibrationResult& r
       first{"start", {}, {}, {}, {}, {}, PlotStyle::LinesPoints};
   for (std::size_t j = 0; j < targets.size(); ++j) {
     md << "| " << num(100 * targets[j].csa) << " | " << num(targets[j].cycles) << " | "
-       << num(best.result.targets[j].cycles) << (best.result.targets[j].outcome == TargetOutcome::Censored ? " (censored)" : "")
+       << num(best.result.targets[j].cycles) << (best.result.targets[j].outcome == TestOutcome::Censored ? " (censored)" : "")
        << " | " << (targets[j].csr > 0 ? num(targets[j].csr, 3) : std::string("–")) << " | "
        << num(best.result.targets[j].csr, 3) << " |\n";
     tgt.x.push_back(100 * targets[j].csa);

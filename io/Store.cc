@@ -26,6 +26,7 @@
 
 #include "CampaignStoreCheck.h"
 #include "Hdf5.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -562,25 +563,6 @@ const char* toString(TaskStatus s) {
   return "?";
 }
 
-const char* toString(TestOutcome o) {
-  switch (o) {
-    case TestOutcome::Pending: return "pending";
-    case TestOutcome::Liquefied: return "liquefied";
-    case TestOutcome::Censored: return "censored";
-    case TestOutcome::Failed: return "failed";
-  }
-  return "?";
-}
-
-TestOutcome testOutcome(const TestRecord& test, NuCriterion criterion) {
-  if (!test.failure.empty()) return TestOutcome::Failed;
-  const CyclicTestResult& r = test.result;
-  bool met = false;
-  if (r.control == CyclicControl::Stress) met = r.byStrain.met;
-  else met = criterion == NuCriterion::PressureRatio ? r.byPressure.met : r.byDegradation.met;
-  return met ? TestOutcome::Liquefied : TestOutcome::Censored;
-}
-
 StoreRunLock::StoreRunLock(const std::string& storePath, double waitSeconds) {
   const std::string path = storePath + ".lock";
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -998,7 +980,7 @@ void StoreWriter::writeTask(std::size_t t, const RealizationResult& r, TaskStatu
   }
   std::vector<std::int8_t> outcome(C, 0);
   for (std::size_t j = 0; j < C; ++j)
-    outcome[j] = static_cast<std::int8_t>(j < testsRun ? testOutcome(r.tests[j], criterion)
+    outcome[j] = static_cast<std::int8_t>(j < testsRun ? testNu(r.tests[j], criterion).outcome
                                           : status == TaskStatus::Pending ? TestOutcome::Pending
                                                                           : TestOutcome::Failed);
 

@@ -34,6 +34,7 @@
 #include "Progress.h"
 #include "Store.h"
 #include "TaskFarm.h"
+#include "TestOutcome.h"
 
 namespace sgf {
 
@@ -55,16 +56,6 @@ std::string encodeNu(const std::vector<double>& nu) {
 std::vector<double> decodeNu(const std::string& bytes) {
   std::vector<double> nu(bytes.size() / sizeof(double));
   if (!nu.empty()) std::memcpy(nu.data(), bytes.data(), nu.size() * sizeof(double));
-  return nu;
-}
-
-// N_U per CSA of a finished realization, as the stopping rule reads it (NaN: not liquefied).
-std::vector<double> liquefiedNu(const RealizationResult& r, NuCriterion criterion) {
-  std::vector<double> nu;
-  for (const TestRecord& t : r.tests) {
-    const Criterion& k = criterion == NuCriterion::PressureRatio ? t.result.byPressure : t.result.byDegradation;
-    nu.push_back(testOutcome(t, criterion) == TestOutcome::Liquefied ? k.cycles : NAN);
-  }
   return nu;
 }
 
