@@ -1,7 +1,7 @@
 # io: campaign YAML -> validated specs, the HDF5 store, packing files, engine checkpoints.
 add_library(sgf_io STATIC
   Campaign.cc
-  CampaignPlan.cc
+  CostEstimate.cc
   CampaignStoreCheck.cc
   NumberText.cc
   PackingText.cc

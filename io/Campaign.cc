@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <set>
 
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 #include "Cpus.h"
 #include "Error.h"
 #include "YamlSchema.h"
@@ -906,7 +906,7 @@ void readDesign(const MapReader& root, CampaignSpec& spec, bool testGaveCsa) {
 // step: a fixed cell must hold a sample the generator can make, and the loading must give a finite time
 // step and frequency. Each refusal names the key that decides it.
 void checkDerived(const MapReader& root, const CampaignSpec& spec) {
-  const CampaignPlan plan = planCampaign(spec);
+  const CostEstimate plan = estimateCost(spec);
   const SamplingSpec& s = spec.sample;
   if (s.packings.empty() && s.cellPolicy == CellPolicy::FixedCell &&
       !(plan.particles >= kMinParticles && plan.particles <= kMaxParticles)) {

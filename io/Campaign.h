@@ -320,7 +320,7 @@ ConsolidationOptions consolidationOptions(const CampaignSpec& spec);
 /// consolidation.mode: as_is, its constant-volume re-stabilisation.
 RestabiliseOptions restabiliseOptions(const CampaignSpec& spec);
 /// One strain-controlled test at `csa` [-] with the configured frequency. Under time scaling the
-/// caller sets `frequency` (and the engine's density) from CampaignPlan; `historyEvery` (steps) from
+/// caller sets `frequency` (and the engine's density) from CostEstimate; `historyEvery` (steps) from
 /// outputs.history_per_cycle and the time step, both known only once a sample exists.
 CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa);
 
@@ -339,7 +339,7 @@ const char* yamlName(CellPolicy p);
 const char* yamlName(SizeBasis b);
 const char* toString(CampaignType t);
 
-struct CampaignPlan;
+struct CostEstimate;
 namespace yaml {
 class MapReader;
 }
@@ -358,8 +358,8 @@ struct CampaignTypeInfo {
   const std::vector<PointParameter>& (*parameters)(const CampaignSpec& spec);
   std::size_t (*points)(const CampaignSpec& spec);
   std::size_t (*seedsPerPoint)(const CampaignSpec& spec);
-  // `check`'s line counting its samples (io/CampaignPlan.cc).
-  std::string (*samplesLine)(const CampaignSpec& spec, const CampaignPlan& plan);
+  // `check`'s line counting its samples (io/CostEstimate.cc).
+  std::string (*samplesLine)(const CampaignSpec& spec, const CostEstimate& plan);
 };
 const std::vector<CampaignTypeInfo>& campaignTypes();  // in CampaignType order
 const CampaignTypeInfo& campaignTypeInfo(CampaignType t);

@@ -15,10 +15,10 @@ target_link_libraries(sgf_mc PUBLIC sgf_io sgf_analysis sgf_core MPI::MPI_CXX CL
 add_executable(sgf-mc main.cc)
 target_link_libraries(sgf-mc PRIVATE sgf_mc)
 set_target_properties(sgf-mc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_sources(sgf_mc PRIVATE RealizationRun.cc verb_triaxial.cc)
+target_sources(sgf_mc PRIVATE RealizationTask.cc verb_triaxial.cc)
 # The farm: plan, the MPI master/worker loop (DEM campaigns and the seismic study), the seam for
 # test-only faults, the interrupt and parent watch, progress, the status verb.
-target_sources(sgf_mc PRIVATE Plan.cc TaskFarm.cc Farm.cc FaultInjection.cc Interrupt.cc Progress.cc verb_status.cc)
+target_sources(sgf_mc PRIVATE TaskList.cc TaskFarm.cc Farm.cc FaultInjection.cc Interrupt.cc Progress.cc verb_status.cc)
 # The analysis stage's command line (analysis/README.md).
 target_sources(sgf_mc PRIVATE verb_analyze.cc)
 # Parameter-point campaigns (Morris, calibrate): the calibration driver; Morris runs through the plan alone.

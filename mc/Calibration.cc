@@ -57,7 +57,7 @@ void broadcastStop() {
 FarmSummary runBatch(const CampaignSpec& spec, const TaskFactory& factory, const FarmOptions& base, const Batch& batch) {
   const std::size_t S = spec.seedsPerPoint();
   FarmOptions o = base;
-  o.adjustPlan = [&](FarmPlan& plan) {
+  o.adjustTaskList = [&](TaskList& plan) {
     plan.order.clear();
     for (const auto& [slot, point] : batch)
       for (std::size_t s = 0; s < S; ++s) {

@@ -16,7 +16,7 @@
 #include "Error.h"
 #include "Log.h"
 #include "MorrisCampaign.h"
-#include "Plan.h"
+#include "TaskList.h"
 
 namespace sgf {
 
@@ -44,7 +44,7 @@ std::vector<std::vector<double>> calibrationSlots(const CampaignSpec& spec) {
   return std::vector<std::vector<double>>(spec.points());
 }
 
-std::size_t wholeTaskList(const CampaignSpec& spec) { return makeFarmPlan(spec).tasks.size(); }
+std::size_t wholeTaskList(const CampaignSpec& spec) { return makeTaskList(spec).tasks.size(); }
 
 // A calibration runs one point's seeds at a time.
 std::size_t onePointsSeeds(const CampaignSpec& spec) { return spec.seedsPerPoint(); }

@@ -24,7 +24,7 @@
 #include <sstream>
 
 #include "BuildInfo.h"
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 #include "Cpus.h"
 #include "CampaignStoreCheck.h"
 #include "Checkpoint.h"
@@ -63,7 +63,7 @@ std::vector<double> decodeNu(const std::string& bytes) {
 // rule has stopped (analysis/StoppingRule.h; the analysis applies the same rule to the store).
 class StoppingState {
  public:
-  StoppingState(const CampaignSpec& spec, const FarmPlan& plan) : spec_(spec), plan_(plan) {
+  StoppingState(const CampaignSpec& spec, const TaskList& plan) : spec_(spec), plan_(plan) {
     for (std::size_t c = 0; c < spec.sample.cov.size(); ++c)
       nu_.emplace_back(static_cast<std::size_t>(spec.sample.realizationsOf(c)));
     stopAt_.assign(spec.sample.cov.size(), kNoStop);
@@ -88,7 +88,7 @@ class StoppingState {
 
  private:
   const CampaignSpec& spec_;
-  const FarmPlan& plan_;
+  const TaskList& plan_;
   std::vector<std::vector<std::optional<std::vector<double>>>> nu_;
   std::vector<std::size_t> stopAt_;
 };
@@ -97,7 +97,7 @@ class StoppingState {
 // checkpointed every spec.checkpoint.interval seconds, written into the store by this rank.
 class Runner : public TaskRunner {
  public:
-  Runner(const CampaignSpec& spec, const FarmPlan& plan, const TaskFactory& factory, const FarmOptions& options,
+  Runner(const CampaignSpec& spec, const TaskList& plan, const TaskFactory& factory, const FarmOptions& options,
          StoreWriter& store, int rank)
       : spec_(spec), plan_(plan), factory_(factory), options_(options), store_(store), rank_(rank) {
     header_.campaign = campaignFingerprint(spec.sourceText);
@@ -109,7 +109,7 @@ class Runner : public TaskRunner {
   double writeSeconds() const { return write_; }
 
   void start(std::size_t index) override {
-    const PlannedTask& p = plan_.tasks.at(index);
+    const TaskEntry& p = plan_.tasks.at(index);
     key_ = p.key;
     running_ = true;
     failed_ = false;
@@ -174,7 +174,7 @@ class Runner : public TaskRunner {
   // Writes the finished task into the store, removes its checkpoint.
   TaskReport finish() override {
     RealizationResult result = task_ ? task_->result() : RealizationResult{};
-    const PlannedTask& p = plan_.tasks.at(key_.index);
+    const TaskEntry& p = plan_.tasks.at(key_.index);
     result.covIndex = p.key.covIndex;
     result.realization = p.key.realization;
     result.cov = p.cov;
@@ -234,7 +234,7 @@ class Runner : public TaskRunner {
   }
 
   const CampaignSpec& spec_;
-  const FarmPlan& plan_;
+  const TaskList& plan_;
   const TaskFactory& factory_;
   const FarmOptions& options_;
   StoreWriter& store_;
@@ -249,8 +249,8 @@ class Runner : public TaskRunner {
   double compute_ = 0, write_ = 0;
 };
 
-std::string taskLabel(const FarmPlan& plan, std::size_t task) {
-  const PlannedTask& p = plan.tasks.at(task);
+std::string taskLabel(const TaskList& plan, std::size_t task) {
+  const TaskEntry& p = plan.tasks.at(task);
   std::ostringstream os;
   os << "task " << task << " (cov " << p.cov << ", realization " << p.key.realization << ")";
   return os.str();
@@ -259,7 +259,7 @@ std::string taskLabel(const FarmPlan& plan, std::size_t task) {
 // Rank 0's side of a DEM campaign: the stopping rule and the progress lines.
 class CampaignMaster : public FarmMaster {
  public:
-  CampaignMaster(const CampaignSpec& spec, const FarmPlan& plan, const FarmOptions& options, Progress* progress,
+  CampaignMaster(const CampaignSpec& spec, const TaskList& plan, const FarmOptions& options, Progress* progress,
                  StoppingState& stopping)
       : spec_(spec), plan_(plan), options_(options), progress_(progress), stopping_(stopping) {}
 
@@ -285,7 +285,7 @@ class CampaignMaster : public FarmMaster {
 
  private:
   const CampaignSpec& spec_;
-  const FarmPlan& plan_;
+  const TaskList& plan_;
   const FarmOptions& options_;
   Progress* progress_;
   StoppingState& stopping_;
@@ -325,8 +325,8 @@ FarmSummary runFarm(const CampaignSpec& spec, const TaskFactory& factory, const 
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   installInterruptHandlers();
 
-  FarmPlan plan = makeFarmPlan(spec, options.cost);
-  if (options.adjustPlan) options.adjustPlan(plan);
+  TaskList plan = makeTaskList(spec, options.cost);
+  if (options.adjustTaskList) options.adjustTaskList(plan);
   const std::string& path = spec.storePath;
   const std::string ckDir = checkpointDirectory(path);
 
@@ -508,7 +508,7 @@ int runCampaign(const CampaignSpec& spec, const TaskFactory& factory, const Farm
 // A partitioned campaign's threads are what the first worker's affinity mask allows (auto) or what
 // the campaign asks for; more threads than CPUs would share cores and run slower than one, so say so.
 static void reportTaskThreads(const CampaignSpec& spec, const MpiSession& mpi) {
-  const CampaignPlan plan = planCampaign(spec);
+  const CostEstimate plan = estimateCost(spec);
   if (plan.parts <= 1 || mpi.rank() != (mpi.size() > 1 ? 1 : 0)) return;
   const int threads = std::min(plan.parts, taskThreads(spec)), cpus = cpusAvailable();
   std::string line = fmt::format("rank {} runs each task on {} thread{} over {} parts ({} CPU{} available to it)",
@@ -522,7 +522,7 @@ static void reportTaskThreads(const CampaignSpec& spec, const MpiSession& mpi) {
   log::sgfmc.write(threads > cpus ? log::Level::warn : log::Level::info, line, log::From::ThisRank);
 }
 
-int runCampaignCommand(const RunRequest& request, const std::function<TaskFactory()>& makeFactory) {
+int runVerb(const RunRequest& request, const std::function<TaskFactory()>& makeFactory) {
   const MpiSession mpi;
   // Every rank validates the same files on its own (reading only), then all agree on the outcome: bad
   // input ends every rank with code 2 and no rank is left waiting.
@@ -533,7 +533,7 @@ int runCampaignCommand(const RunRequest& request, const std::function<TaskFactor
     collectively([&] {
       spec = loadCampaign(request.campaignFile, LoadOptions{request.output});
       const StoreState store = inspectStore(*spec);
-      plan = planText(*spec, planCampaign(*spec), store, mpi.size());
+      plan = checkText(*spec, estimateCost(*spec), store, mpi.size());
     });
     collectively([&] { factory = makeFactory(); });
     if (mpi.rank() == 0) std::cout << plan << std::flush;

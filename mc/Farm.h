@@ -24,7 +24,7 @@
 
 #include "Campaign.h"
 #include "Interrupt.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "Task.h"
 
 namespace sgf {
@@ -38,7 +38,7 @@ struct FarmOptions {
   CostModel cost;                   // empty: the plan's estimate
   /// Called on every rank on the plan before anything runs, identically: a calibration sets the points
   /// of one evaluation's tasks and restricts `order` to them (only tasks in `order` run).
-  std::function<void(FarmPlan&)> adjustPlan;
+  std::function<void(TaskList&)> adjustTaskList;
 };
 
 struct FarmSummary {
@@ -71,7 +71,7 @@ struct RunRequest {
 /// its store validated on every rank with one agreed outcome (bad input: exit 2 everywhere, nothing
 /// written), the plan on rank 0's stdout, then runCampaign with the factory `makeFactory` returns
 /// (called on every rank before anything is written, so a factory that cannot be made writes nothing).
-int runCampaignCommand(const RunRequest& request, const std::function<TaskFactory()>& makeFactory);
+int runVerb(const RunRequest& request, const std::function<TaskFactory()>& makeFactory);
 
 
 }  // namespace sgf

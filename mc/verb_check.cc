@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "Campaign.h"
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 #include "CampaignStoreCheck.h"
 #include "CampaignTypes.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
@@ -49,7 +49,7 @@ Action addCheckVerb(CLI::App& app) {
     load.packingOverride = o->packing;
     load.packingFormatOverride = o->packingFormat;
     const CampaignSpec spec = loadCampaign(o->file, load);
-    const CampaignPlan plan = planCampaign(spec);
+    const CostEstimate plan = estimateCost(spec);
     if (o->layoutCores > 0) {
       // The farm is perfectly parallel while there are tasks for every core; threads (less than
       // perfectly parallel) only take the cores that tasks cannot use.
@@ -59,7 +59,7 @@ Action addCheckVerb(CLI::App& app) {
       return 0;
     }
     const StoreState store = inspectStore(spec);
-    std::cout << (o->json ? planJson(spec, plan, store) : planText(spec, plan, store));
+    std::cout << (o->json ? checkJson(spec, plan, store) : checkText(spec, plan, store));
     return 0;
   };
 }

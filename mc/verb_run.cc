@@ -5,7 +5,7 @@
 
 #include "Farm.h"
 #include "Log.h"
-#include "RealizationRun.h"
+#include "RealizationTask.h"
 #include "Verbs.h"
 
 namespace sgf::cli {
@@ -29,7 +29,7 @@ Action addRunVerb(CLI::App& app) {
       log::error("no campaign file given (see sgf-mc --help)");
       return 2;
     }
-    return runCampaignCommand(*o, [] { return demTaskFactory(); });
+    return runVerb(*o, [] { return demTaskFactory(); });
   };
 }
 

@@ -60,7 +60,7 @@ class SeismicRunner : public TaskRunner {
     failure_.clear();
     try {
       const SeismicTask& t = case_.tasks[task];
-      run_ = std::make_unique<SeismicRun>(case_.system, case_.motions[t.event], case_.degradation(t), case_.runOptions());
+      run_ = std::make_unique<SeismicSimulation>(case_.system, case_.motions[t.event], case_.degradation(t), case_.runOptions());
     } catch (const Error& e) {
       fail(e.what());
       run_.reset();
@@ -81,7 +81,7 @@ class SeismicRunner : public TaskRunner {
     r.failed = failed_;
     r.reason = failure_;
     if (!failed_) {
-      const SeismicRunResult result = run_->result();
+      const SeismicSimulationResult result = run_->result();
       r.wallSeconds = result.wallSeconds;
       r.payload = encodeResult(result);
     }
@@ -98,7 +98,7 @@ class SeismicRunner : public TaskRunner {
  private:
   const SeismicCase& case_;
   std::size_t slice_;
-  std::unique_ptr<SeismicRun> run_;
+  std::unique_ptr<SeismicSimulation> run_;
   std::size_t task_ = 0;
   std::string failure_;
   bool busy_ = false, failed_ = false;

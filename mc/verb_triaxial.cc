@@ -17,7 +17,7 @@
 #include "Log.h"
 #include "Gnuplot.h"
 #include "PackingText.h"
-#include "RealizationRun.h"
+#include "RealizationTask.h"
 #include "TestOutcome.h"
 #include "Verbs.h"
 
@@ -97,7 +97,7 @@ int runTriaxial(const TriaxialOptions& o) {
   CampaignSpec run = spec;
   if (!o.plotDir.empty() && run.outputs.historyPerCycle == 0) run.outputs.historyPerCycle = 200;
 
-  RealizationRun task(run, TaskKey{0, o.covIndex, o.realization, {}});
+  RealizationTask task(run, TaskKey{0, o.covIndex, o.realization, {}});
   task.advance(0);  // sample and consolidation
   const double timeStep = task.consolidated() ? task.consolidated()->timeStep() : 0;
   if (!o.packing.empty() && task.consolidated()) {

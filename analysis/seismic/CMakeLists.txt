@@ -7,7 +7,7 @@ add_library(sgf_seismic STATIC
   GroundMotion.cc
   MonopileModel.cc
   PySpring.cc
-  SeismicRun.cc
+  SeismicSimulation.cc
   SeismicStudy.cc
 )
 target_include_directories(sgf_seismic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,7 +8,7 @@
 
 #include "AccelerationRecord.h"
 #include "SeismicConfig.h"
-#include "SeismicRun.h"
+#include "SeismicSimulation.h"
 
 namespace sgf {
 

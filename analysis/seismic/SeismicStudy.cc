@@ -92,8 +92,8 @@ DegradationParams SeismicCase::degradation(const SeismicTask& t) const {
   return d;
 }
 
-SeismicRunOptions SeismicCase::runOptions() const {
-  SeismicRunOptions o;
+SeismicSimulationOptions SeismicCase::runOptions() const {
+  SeismicSimulationOptions o;
   o.newmark.substeps = spec.numerics.substeps;
   o.newmark.tolerance = spec.numerics.tolerance;
   o.newmark.maxIterations = spec.numerics.maxIterations;
@@ -160,7 +160,7 @@ std::string SeismicCase::describe() const {
 TaskOutcome runTask(const SeismicCase& c, const SeismicTask& t) {
   TaskOutcome o;
   try {
-    SeismicRun run(c.system, c.motions[t.event], c.degradation(t), c.runOptions());
+    SeismicSimulation run(c.system, c.motions[t.event], c.degradation(t), c.runOptions());
     while (!run.advance(1u << 20)) {
     }
     o.result = run.result();
@@ -190,7 +190,7 @@ StatLine statLine(const std::vector<double>& x) {
 EventReduction reduceEvent(const SeismicCase& c, std::size_t event, const std::vector<TaskOutcome>& outcomes) {
   EventReduction r;
   r.event = c.spec.events[event].name;
-  std::vector<const SeismicRunResult*> ok;
+  std::vector<const SeismicSimulationResult*> ok;
   for (std::size_t i = 0; i < c.tasks.size(); ++i) {
     const SeismicTask& t = c.tasks[i];
     if (t.event != event) continue;
@@ -207,7 +207,7 @@ EventReduction reduceEvent(const SeismicCase& c, std::size_t event, const std::v
     }
   }
   std::vector<double> peak, del, norm, ratio, elev, minDelta;
-  for (const SeismicRunResult* x : ok) {
+  for (const SeismicSimulationResult* x : ok) {
     minDelta.push_back(x->minDelta);
     peak.push_back(x->peakMoment);
     del.push_back(x->del);
@@ -219,7 +219,7 @@ EventReduction reduceEvent(const SeismicCase& c, std::size_t event, const std::v
   r.elevation = statLine(elev);
   r.minDelta = statLine(minDelta);
   r.delNormValues = norm;
-  const SeismicRunResult* any = r.referenceOk ? &r.reference : r.baselineOk ? &r.baseline : ok.empty() ? nullptr : ok[0];
+  const SeismicSimulationResult* any = r.referenceOk ? &r.reference : r.baselineOk ? &r.baseline : ok.empty() ? nullptr : ok[0];
   if (any) {
     r.elevations = any->elevation;
     const std::size_t nodes = r.elevations.size();
@@ -227,7 +227,7 @@ EventReduction reduceEvent(const SeismicCase& c, std::size_t event, const std::v
     r.bandMean.assign(nodes, kNaN);
     for (std::size_t j = 0; j < nodes && !ok.empty(); ++j) {
       std::vector<double> v;
-      for (const SeismicRunResult* x : ok) v.push_back(x->envelope[j]);
+      for (const SeismicSimulationResult* x : ok) v.push_back(x->envelope[j]);
       for (std::size_t p = 0; p < c.spec.analysis.percentiles.size(); ++p)
         r.bands[p][j] = quantile(v, c.spec.analysis.percentiles[p] / 100.0);
       r.bandMean[j] = gsl_stats_mean(v.data(), 1, v.size());
@@ -253,7 +253,7 @@ std::string summaryTable(const SeismicCase& c, const std::vector<EventReduction>
     os << "\n";
     row("", "peak M", "at z", "DEL", "DEL_norm", "min delta");
     row("", "[MN m]", "[m]", "[MN m]", "[-]", "[-]");
-    const auto run = [&](const std::string& name, bool ok, const SeismicRunResult& x) {
+    const auto run = [&](const std::string& name, bool ok, const SeismicSimulationResult& x) {
       if (!ok) {
         row(name, "FAILED", "", "", "", "");
         return;
@@ -333,7 +333,7 @@ std::vector<std::string> writeSeismicOutputs(const SeismicCase& c, const std::ve
       std::string why = o.failure;
       std::replace(why.begin(), why.end(), ',', ';');
       std::replace(why.begin(), why.end(), '\n', ' ');
-      const SeismicRunResult& r = o.result;
+      const SeismicSimulationResult& r = o.result;
       f << c.spec.events[t.event].name << ',' << runName(c, t) << ','
         << (t.kind == RunKind::Realization ? std::to_string(p.realization) : "") << ',' << p.ks << ',' << p.s1 << ','
         << p.theta << ',' << p.deltaF << ',' << (o.ok ? "done" : "failed") << ',';
@@ -374,7 +374,7 @@ std::vector<std::string> writeSeismicOutputs(const SeismicCase& c, const std::ve
     {  // Springs at the end: damage and δ of the baseline, and the realizations' mean δ.
       std::ofstream f = open(sub + "/springs.csv");
       f << "depth_m,nondegrading_D,baseline_D,baseline_delta,realizations_mean_delta\n";
-      const SeismicRunResult* ref = r.referenceOk ? &r.reference : r.baselineOk ? &r.baseline : nullptr;
+      const SeismicSimulationResult* ref = r.referenceOk ? &r.reference : r.baselineOk ? &r.baseline : nullptr;
       if (ref)
         for (std::size_t s = 0; s < ref->springDepth.size(); ++s) {
           double mean = 0;
@@ -412,7 +412,7 @@ std::vector<std::string> writeSeismicOutputs(const SeismicCase& c, const std::ve
       fs::create_directories(hdir, ec);
       for (std::size_t i = 0; i < c.tasks.size(); ++i) {
         if (c.tasks[i].event != e || !outcomes[i].ok) continue;
-        const SeismicRunResult& x = outcomes[i].result;
+        const SeismicSimulationResult& x = outcomes[i].result;
         const std::string stem = hdir + "/" + runName(c, c.tasks[i]);
         {
           std::ofstream f = open(stem + ".csv");

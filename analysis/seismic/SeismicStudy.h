@@ -12,7 +12,7 @@
 
 #include "AccelerationRecord.h"
 #include "SeismicConfig.h"
-#include "SeismicRun.h"
+#include "SeismicSimulation.h"
 
 namespace sgf {
 
@@ -44,7 +44,7 @@ struct SeismicCase {
   explicit SeismicCase(SeismicSpec spec);
 
   DegradationParams degradation(const SeismicTask& task) const;
-  SeismicRunOptions runOptions() const;
+  SeismicSimulationOptions runOptions() const;
   std::string label(const SeismicTask& task) const;  // "short/nondegrading", "long/r3", ...
   /// Expected relative cost of a task (record samples), for longest-first scheduling.
   double cost(const SeismicTask& task) const;
@@ -55,7 +55,7 @@ struct SeismicCase {
 struct TaskOutcome {
   bool ok = false;
   std::string failure;       // why, when !ok
-  SeismicRunResult result;   // complete when ok
+  SeismicSimulationResult result;   // complete when ok
 };
 
 /// Runs one task to the end (tests and single-process use).
@@ -70,7 +70,7 @@ StatLine statLine(const std::vector<double>& x);
 struct EventReduction {
   std::string event;
   bool referenceOk = false, baselineOk = false;
-  SeismicRunResult reference, baseline;      // non-degrading and ensemble-mean runs
+  SeismicSimulationResult reference, baseline;      // non-degrading and ensemble-mean runs
   std::vector<std::size_t> okMembers;        // indices into SeismicCase::members
   std::vector<std::string> failures;         // "label: reason"
   StatLine peak, del, delNorm, peakRatio, elevation;  // over the realizations (peakRatio = peak/peak_nondeg)

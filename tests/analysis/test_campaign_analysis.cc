@@ -17,7 +17,7 @@
 #include "DegradationModel.h"
 #include "Error.h"
 #include "FarmTestSupport.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "Store.h"
 
 namespace sgf {
@@ -74,7 +74,7 @@ struct SyntheticStore {
   test::TempDir dir;
   std::string store = dir.file("synthetic.h5");
   CampaignSpec spec = parseCampaign(dir.file("synthetic.yaml"), campaignText(), LoadOptions{store});
-  FarmPlan plan = makeFarmPlan(spec);
+  TaskList plan = makeTaskList(spec);
   Truth truth;
 
   SyntheticStore() {
@@ -82,7 +82,7 @@ struct SyntheticStore {
     gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, 11);
     StoreWriter w(store, StoreAccess::Serial);
-    for (const PlannedTask& task : plan.tasks) {
+    for (const TaskEntry& task : plan.tasks) {
       const std::size_t t = task.key.index;
       RealizationResult r;
       r.covIndex = task.key.covIndex;

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "Campaign.h"
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 #include "CampaignStoreCheck.h"
 #include "Error.h"
 #include "IoTestSupport.h"
@@ -305,25 +305,25 @@ TEST(Campaign, ExamplesLoad) {
   EXPECT_TRUE(c.outputs.packings);
 }
 
-TEST(CampaignPlan, CostMatchesMethodTable) {
+TEST(CostEstimate, CostMatchesMethodTable) {
   // core/README.md §2: σ0 = 100 kPa, ρ = 1e13, r_min = 0.04 mm, c = 0.5, f = 0.0083 Hz.
   TempDir dir;
   // The paper's own time scale, with the table's c in the test (its default is 0.7).
   const std::string paper = "test: {frequency_Hz: 0.0083, time_step_factor: 0.5}\n";
   const CampaignSpec pressure = load(dir, "schema: 1\n" + paper);
-  const CampaignPlan p = planCampaign(pressure);
+  const CostEstimate p = estimateCost(pressure);
   EXPECT_NEAR(p.minRadius, 0.04015e-3, 1e-9);
   EXPECT_NEAR(p.timeStep, 7.1e-3, 0.1e-3);
   EXPECT_NEAR(p.stepsPerCycle, 17000, 300);
-  const CampaignPlan byDefault = planCampaign(load(dir, "schema: 1\ntest: {frequency_Hz: 0.0083}\n"));
+  const CostEstimate byDefault = estimateCost(load(dir, "schema: 1\ntest: {frequency_Hz: 0.0083}\n"));
   EXPECT_NEAR(byDefault.timeStep / p.timeStep, 0.7 / 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(byDefault.consolidationSteps, kConsolidationSteps);  // the consolidation keeps c = 0.5
 
   const CampaignSpec at200 = load(dir, "schema: 1\nconsolidation: {sigma0_kPa: 200}\n" + paper);
-  EXPECT_NEAR(planCampaign(at200).stepsPerCycle, 24000, 400);
+  EXPECT_NEAR(estimateCost(at200).stepsPerCycle, 24000, 400);
 
   const CampaignSpec young = load(dir, "schema: 1\ncontact: {law: young, young_modulus_MPa: 200}\n" + paper);
-  const CampaignPlan y = planCampaign(young);
+  const CostEstimate y = estimateCost(young);
   EXPECT_NEAR(y.timeStep, 4.5e-3, 0.05e-3);
   EXPECT_NEAR(y.stepsPerCycle, 27000, 400);
 
@@ -343,29 +343,29 @@ TEST(CampaignPlan, CostMatchesMethodTable) {
   EXPECT_EQ(p.exampleSeeds[0].second, streamSeed(1, "psd", 0.05, 0));
 }
 
-TEST(CampaignPlan, TimeScalingHitsTheTargetAtTheLargestCsa) {
+TEST(CostEstimate, TimeScalingHitsTheTargetAtTheLargestCsa) {
   TempDir dir;
   const CampaignSpec f =
       load(dir, "schema: 1\ntest: {time_scaling: frequency, target_inertial_number: 5.0e-4, scale_each_csa: false}\n");
-  const CampaignPlan pf = planCampaign(f);
+  const CostEstimate pf = estimateCost(f);
   EXPECT_NEAR(pf.peakInertialNumber.back(), 5e-4, 1e-12);
   EXPECT_NEAR(pf.peakInertialNumber.front(), 5e-4 / 4, 1e-12);
   EXPECT_GT(pf.frequency, 0.0083);
 
   const CampaignSpec d =
       load(dir, "schema: 1\ntest: {time_scaling: density, target_inertial_number: 2.0e-4, scale_each_csa: false}\n");
-  const CampaignPlan pd = planCampaign(d);
+  const CostEstimate pd = estimateCost(d);
   EXPECT_NEAR(pd.peakInertialNumber.back(), 2e-4, 1e-12);
   EXPECT_DOUBLE_EQ(pd.frequency, 0.0083);
   EXPECT_LT(pd.testDensity, 1e13);
 }
 
-TEST(CampaignPlan, EachCsaScaledOnItsOwn) {
+TEST(CostEstimate, EachCsaScaledOnItsOwn) {
   // test.scale_each_csa: every CSA reaches the target, so f ∝ 1/CSA and the steps per cycle ∝ CSA.
   TempDir dir;
   const CampaignSpec e = load(dir, "schema: 1\ntest: {csa_percent: [0.4, 0.1, 0.05], time_scaling: frequency,\n"
                                    "  target_inertial_number: 1.0e-3, scale_each_csa: true}\n");
-  const CampaignPlan p = planCampaign(e);
+  const CostEstimate p = estimateCost(e);
   ASSERT_EQ(p.csaFrequency.size(), 3u);
   for (double i : p.peakInertialNumber) EXPECT_NEAR(i, 1e-3, 1e-15);
   EXPECT_NEAR(p.csaFrequency[1] / p.csaFrequency[0], 4, 1e-12);
@@ -375,7 +375,7 @@ TEST(CampaignPlan, EachCsaScaledOnItsOwn) {
   // With scale_each_csa: false, every CSA shares the largest one's loading.
   const CampaignSpec one =
       load(dir, "schema: 1\ntest: {csa_percent: [0.4, 0.1], time_scaling: frequency, scale_each_csa: false}\n");
-  const CampaignPlan q = planCampaign(one);
+  const CostEstimate q = estimateCost(one);
   EXPECT_DOUBLE_EQ(q.csaFrequency[0], q.csaFrequency[1]);
   EXPECT_NEAR(q.peakInertialNumber[1], 0.25e-3, 1e-15);
 }
@@ -411,17 +411,17 @@ TEST(Campaign, ContactLawFileWithOverrides) {
   EXPECT_THROW(load(dir, "schema: 1\ncontact: {file: no_such_law}\n"), Error);
 }
 
-TEST(CampaignPlan, CellPolicies) {
+TEST(CostEstimate, CellPolicies) {
   TempDir dir;
   const CampaignSpec fixed = load(dir, "schema: 1\nsample: {cell_policy: fixed_cell, cell_size_mm: 4}\n");
-  const CampaignPlan pf = planCampaign(fixed);
+  const CostEstimate pf = estimateCost(fixed);
   EXPECT_TRUE(pf.particlesEstimated);
   // core/README.md §1: "about 17,000 Ottawa F65 grains" in a 4 mm cell; the bin estimate is rough.
   EXPECT_GT(pf.particles, 5000);
   EXPECT_LT(pf.particles, 40000);
   const CampaignSpec both =
       load(dir, "schema: 1\nsample: {cell_policy: fixed_cell_and_count, cell_size_mm: 4, particles: 3000}\n");
-  const CampaignPlan pb = planCampaign(both);
+  const CostEstimate pb = estimateCost(both);
   EXPECT_EQ(pb.particles, 3000);
   EXPECT_GT(pb.sizeScale, 1.2);                                     // fewer, larger grains fill the same cell
   EXPECT_NEAR(pb.sizeScale, std::cbrt(pf.particles / 3000), 1e-4);  // N was rounded

@@ -12,7 +12,7 @@ target_link_libraries(sgf-mc-fake PRIVATE sgf_mc_fake)
 
 set(SGF_MC_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-sgf_unit_test(test_mc_plan SOURCES test_plan.cc LIBS sgf_mc_fake LABELS unit)
+sgf_unit_test(test_mc_plan SOURCES test_task_list.cc LIBS sgf_mc_fake LABELS unit)
 
 sgf_unit_test(test_mc_store SOURCES test_store.cc LIBS sgf_mc_fake sgf_hdf5 LABELS unit)
 

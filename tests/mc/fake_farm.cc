@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   request.farm.cost = [spread](const sgf::CampaignSpec& spec, const sgf::TaskKey& key) {
     return sgf::test::fakeCost(spec, key, spread);
   };
-  if (!bench) return sgf::runCampaignCommand(request, [&] { return sgf::test::fakeTaskFactory(fake); });
+  if (!bench) return sgf::runVerb(request, [&] { return sgf::test::fakeTaskFactory(fake); });
 
   MPI_Init(&argc, &argv);
   int rank = 0, code = 0;

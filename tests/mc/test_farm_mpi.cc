@@ -58,7 +58,7 @@ TEST(FarmMpi, EveryTaskHoldsExactlyWhatItProducesAlone) {
   EXPECT_EQ(summary.pending, 0u);
   if (rank() == 0) {
     const StoreReader store(spec.storePath);
-    const FarmPlan plan = makeFarmPlan(spec);
+    const TaskList plan = makeTaskList(spec);
     for (std::size_t t = 0; t < plan.tasks.size(); ++t) {
       if (t == 4) {
         EXPECT_EQ(store.statuses()[t], TaskStatus::Failed);

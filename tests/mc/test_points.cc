@@ -14,7 +14,7 @@
 #include "FarmTestSupport.h"
 #include "ConvergenceStudy.h"
 #include "MorrisCampaign.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "Store.h"
 
 namespace sgf {
@@ -33,11 +33,11 @@ TEST(Points, MorrisPlanIsTheDesignOnCommonSamples) {
   const CampaignSpec spec = parseCampaign(dir.file("m.yaml"), morrisText(2), LoadOptions{dir.file("m.h5")});
   ASSERT_EQ(spec.type, CampaignType::Morris);
   const MorrisDesign design = morrisDesignOf(spec);
-  const FarmPlan plan = makeFarmPlan(spec);
+  const TaskList plan = makeTaskList(spec);
   ASSERT_EQ(plan.tasks.size(), 3u * 4u * 2u);
   for (std::size_t i = 0; i < design.points().size(); ++i)
     for (std::size_t s = 0; s < 2; ++s) {
-      const PlannedTask& t = plan.tasks[i * 2 + s];
+      const TaskEntry& t = plan.tasks[i * 2 + s];
       EXPECT_EQ(t.key.point, design.points()[i].value);
       EXPECT_EQ(t.key.realization, static_cast<std::int64_t>(s));
       // Common random numbers: seed s is the same sample at every point.
@@ -223,10 +223,10 @@ TEST(Points, ConvergenceLaddersOneAtATimeOnCommonSamples) {
   EXPECT_EQ(at.numerics.timeStepFactor, 0.8);
   EXPECT_EQ(at.sample.particles, 200);
   // The plan costs each point on its own: 200 particles cost twice 100.
-  const FarmPlan plan = makeFarmPlan(spec);
+  const TaskList plan = makeTaskList(spec);
   ASSERT_EQ(plan.tasks.size(), 20u);
   const auto costOf = [&](const std::vector<double>& p) {
-    for (const PlannedTask& t : plan.tasks)
+    for (const TaskEntry& t : plan.tasks)
       if (t.key.point == p) return t.expectedCost;
     return -1.0;
   };

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "Campaign.h"
-#include "RealizationRun.h"
+#include "RealizationTask.h"
 
 namespace sgf {
 namespace {
@@ -21,7 +21,7 @@ CampaignSpec ottawa(double sigma0kPa, double e0, int particles = 1000) {
 TEST(Realization, OttawaF65ConsolidatesToSigma0AndE0At100And200kPa) {
   for (const double sigma0 : {100.0, 200.0}) {
     const CampaignSpec spec = ottawa(sigma0, 0.608);
-    RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+    RealizationTask run(spec, TaskKey{0, 0, 0, {}});
     run.advance(0);  // the first slice: sample and consolidation
     const RealizationResult& r = run.result();
     ASSERT_TRUE(r.failure.empty()) << r.failure;
@@ -36,7 +36,7 @@ TEST(Realization, OttawaF65ConsolidatesToSigma0AndE0At100And200kPa) {
 
 TEST(Realization, UnreachableVoidRatioFailsTheRealizationNamingBoth) {
   const CampaignSpec spec = ottawa(100, 0.45, 300);
-  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  RealizationTask run(spec, TaskKey{0, 0, 0, {}});
   EXPECT_TRUE(run.advance(0));  // finished: failed
   const std::string& why = run.result().failure;
   EXPECT_NE(why.find("e0 = 0.45 is out of reach"), std::string::npos) << why;
@@ -69,7 +69,7 @@ std::string resultBytes(const RealizationResult& r) {
 TEST(Realization, PartitionedSampleGivesTheSameResultOnAnyThreadCountAndAcrossAResume) {
   std::string reference;
   for (const int threads : {1, 2}) {
-    RealizationRun run(partitioned(threads), TaskKey{0, 0, 0, {}});
+    RealizationTask run(partitioned(threads), TaskKey{0, 0, 0, {}});
     while (!run.advance(5000)) {
     }
     ASSERT_TRUE(run.result().failure.empty()) << run.result().failure;
@@ -78,12 +78,12 @@ TEST(Realization, PartitionedSampleGivesTheSameResultOnAnyThreadCountAndAcrossAR
     if (threads == 1) reference = resultBytes(run.result());
     else EXPECT_EQ(resultBytes(run.result()), reference);
   }
-  RealizationRun first(partitioned(2), TaskKey{0, 0, 0, {}});
+  RealizationTask first(partitioned(2), TaskKey{0, 0, 0, {}});
   first.advance(0);     // sample and consolidation
   first.advance(3000);  // into the test
   std::stringstream checkpoint;
   first.save(checkpoint);
-  RealizationRun resumed(partitioned(1), TaskKey{0, 0, 0, {}}, checkpoint);
+  RealizationTask resumed(partitioned(1), TaskKey{0, 0, 0, {}}, checkpoint);
   while (!resumed.advance(5000)) {
   }
   EXPECT_EQ(resultBytes(resumed.result()), reference);
@@ -103,7 +103,7 @@ CampaignSpec small(const std::string& law) {
   return parseCampaign("small600.yaml", text);
 }
 
-const CyclicTestResult& runToEnd(RealizationRun& run) {
+const CyclicTestResult& runToEnd(RealizationTask& run) {
   while (!run.advance(50000)) {
   }
   EXPECT_TRUE(run.result().failure.empty()) << run.result().failure;
@@ -112,14 +112,14 @@ const CyclicTestResult& runToEnd(RealizationRun& run) {
 }
 
 TEST(Realization, CalibratedLawLiquefiesASmallSampleAt04PercentWithinItsBand) {
-  RealizationRun calibrated(small("ottawa_f65_leap"), TaskKey{0, 0, 0, {}});
+  RealizationTask calibrated(small("ottawa_f65_leap"), TaskKey{0, 0, 0, {}});
   const CyclicTestResult& c = runToEnd(calibrated);
   ASSERT_TRUE(c.byDegradation.met);
   EXPECT_GE(c.byDegradation.cycles, 1.5);
   EXPECT_LE(c.byDegradation.cycles, 7.0);
   EXPECT_GE(c.csr, 0.5);
   EXPECT_LE(c.csr, 1.1);
-  RealizationRun table1(small("paper_table1"), TaskKey{0, 0, 0, {}});
+  RealizationTask table1(small("paper_table1"), TaskKey{0, 0, 0, {}});
   const CyclicTestResult& t = runToEnd(table1);
   EXPECT_GE(t.byDegradation.cycles, 2 * c.byDegradation.cycles);
 }
@@ -145,9 +145,9 @@ TEST(Realization, TestTimeStepFactorChangesTheTestOnly) {
                                    "consolidation: {sigma0_kPa: 100, e0: 0.62}\n"
                                    "test: {csa_percent: [0.4], max_cycles: 1, cycles_after_first: 0" + testC + "}\n");
   };
-  RealizationRun same(spec(""), TaskKey{0, 0, 0, {}});  // 0.7
-  RealizationRun half(spec(", time_step_factor: 0.35"), TaskKey{0, 0, 0, {}});
-  for (RealizationRun* run : {&same, &half})
+  RealizationTask same(spec(""), TaskKey{0, 0, 0, {}});  // 0.7
+  RealizationTask half(spec(", time_step_factor: 0.35"), TaskKey{0, 0, 0, {}});
+  for (RealizationTask* run : {&same, &half})
     while (!run->advance(50000)) {
     }
   const RealizationResult &a = same.result(), &b = half.result();
@@ -178,7 +178,7 @@ TEST(Realization, ImportedPacking_AsIsWithYoungsModulusKeepsThePositions) {
   std::string text = ownPacking("law: young, young_modulus_MPa: 550", "mode: as_is");
   text.replace(text.find("inertial_limit"), 0, "fixed_time_step_s: 0.002, ");
   const CampaignSpec spec = parseCampaign("own.yaml", text);
-  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  RealizationTask run(spec, TaskKey{0, 0, 0, {}});
   run.advance(0);
   const RealizationResult& r = run.result();
   ASSERT_TRUE(r.failure.empty()) << r.failure;
@@ -202,7 +202,7 @@ TEST(Realization, ImportedPacking_AsIsWithYoungsModulusKeepsThePositions) {
 TEST(Realization, ImportedPacking_AsIsRunsAStatedNumberOfSteps) {
   const CampaignSpec spec = parseCampaign(
       "own.yaml", ownPacking("friction_deg: 12", "mode: as_is, restabilise_steps: 3000, restabilise_change: 0"));
-  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  RealizationTask run(spec, TaskKey{0, 0, 0, {}});
   run.advance(0);
   const ConsolidationResult& c = run.result().consolidation;
   EXPECT_EQ(c.steps, 3000u);
@@ -211,7 +211,7 @@ TEST(Realization, ImportedPacking_AsIsRunsAStatedNumberOfSteps) {
 
 TEST(Realization, ImportedPacking_ReconsolidateReachesSigma0AndE0) {
   const CampaignSpec spec = parseCampaign("own.yaml", ownPacking("friction_deg: 12", "sigma0_kPa: 100, e0: 0.60"));
-  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  RealizationTask run(spec, TaskKey{0, 0, 0, {}});
   run.advance(0);
   const ConsolidationResult& c = run.result().consolidation;
   ASSERT_TRUE(run.result().failure.empty()) << run.result().failure;

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "Campaign.h"
-#include "RealizationRun.h"
+#include "RealizationTask.h"
 
 namespace sgf {
 namespace {
@@ -34,7 +34,7 @@ TEST(RegressionPacking, CyclicTestOnTheShippedPackingMatchesTheReference) {
   EXPECT_EQ(spec.sample.packings[0].particles, 500u);
   EXPECT_NEAR(spec.sample.packings[0].voidRatio, kRefVoidRatio, 1e-12);  // geometry only: exact up to round-off
 
-  RealizationRun run(spec, TaskKey{0, 0, 0, {}});
+  RealizationTask run(spec, TaskKey{0, 0, 0, {}});
   while (!run.advance(1u << 16)) {
   }
   const RealizationResult& r = run.result();

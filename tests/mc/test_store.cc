@@ -18,7 +18,7 @@
 #include "Error.h"
 #include "FakeTask.h"
 #include "FarmTestSupport.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "RecordSchema.h"
 #include "Store.h"
 
@@ -29,7 +29,7 @@ struct Fixture {
   test::TempDir dir;
   std::string campaignFile = dir.write("fake.yaml", test::fakeCampaign());
   CampaignSpec spec = loadCampaign(campaignFile, LoadOptions{dir.file("fake.h5")});
-  FarmPlan plan = makeFarmPlan(spec);
+  TaskList plan = makeTaskList(spec);
 };
 
 bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -216,7 +216,7 @@ TEST(Store, HoldsACampaignTextLargerThanACompactAttribute) {
   ASSERT_GT(text.size(), 65536u);
   const std::string file = dir.write("big.yaml", text);
   const CampaignSpec spec = loadCampaign(file, LoadOptions{dir.file("big.h5")});
-  createStore(spec.storePath, storeCreateInfo(spec, makeFarmPlan(spec)));
+  createStore(spec.storePath, storeCreateInfo(spec, makeTaskList(spec)));
   EXPECT_EQ(StoreReader(spec.storePath).info().campaignYaml, text);
   EXPECT_EQ(inspectStore(spec), StoreState::SameCampaign);
 }

@@ -18,7 +18,7 @@
 #include "FakeTask.h"
 #include "FarmTestSupport.h"
 #include "MorrisCampaign.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "StoppingRule.h"
 #include "Store.h"
 #include "TestOutcome.h"
@@ -110,7 +110,7 @@ TEST(StressControlNu, TheStoreTheStoppingRuleAndTheAnalysisReadCriterionAPrime) 
   test::TempDir dir;
   // One rank runs the realizations in order, so every one below a level's stop ran and none above it.
   const CampaignSpec spec = runStressControlled(dir, "s", sweepText(), 1);
-  const FarmPlan plan = makeFarmPlan(spec);
+  const TaskList plan = makeTaskList(spec);
   const std::size_t L = spec.sample.cov.size(), R = 40, C = spec.test.csa.size();
   ASSERT_EQ(plan.tasks.size(), L * R);
 
@@ -217,7 +217,7 @@ TEST(StressControlNu, MorrisOutputsAreTheSeedMeansOfCriterionAPrime) {
   test::TempDir dir;
   const CampaignSpec spec = runStressControlled(dir, "m", morrisText(), 2);
   const MorrisCampaignAnalysis a = analyzeMorrisCampaign(StoreReader(dir.file("m.h5")), spec);
-  const FarmPlan plan = makeFarmPlan(spec);
+  const TaskList plan = makeTaskList(spec);
   const std::size_t P = 3 * 3, S = 2, C = 2;
   ASSERT_EQ(a.pointsComplete, static_cast<int>(P));
   ASSERT_EQ(a.outputs.size(), 3 * C);
@@ -312,12 +312,12 @@ TEST(StressControlNu, TheConvergenceStudyAveragesCriterionAPrime) {
   const CampaignSpec spec = runStressControlled(dir, "v", convergenceText(), 2);
   const ConvergenceAnalysis a = analyzeConvergence(StoreReader(dir.file("v.h5")), spec);
   ASSERT_EQ(a.rows.size(), 2u);
-  const FarmPlan plan = makeFarmPlan(spec);
+  const TaskList plan = makeTaskList(spec);
   for (const ConvergenceRow& row : a.rows) {
     // The fake N_U does not depend on the time step: the mean over the seeds' (a′) readings at each.
     double sum = 0;
     int liquefied = 0;
-    for (const PlannedTask& t : plan.tasks) {
+    for (const TaskEntry& t : plan.tasks) {
       if (t.key.point.at(0) != row.value) continue;
       const RealizationResult r = recordOf(spec, t.key);
       const double v = nuRead(r, true)[0];

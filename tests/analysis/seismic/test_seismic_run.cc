@@ -12,7 +12,7 @@
 #include "GroundMotion.h"
 #include "MonopileModel.h"
 #include "SeismicConfig.h"
-#include "SeismicRun.h"
+#include "SeismicSimulation.h"
 #include "SyntheticGroundMotion.h"
 
 namespace sgf {
@@ -67,11 +67,11 @@ TEST(Newmark, ConservesEnergyOfAnUndampedLinearSystem) {
   still.displacement = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sys.channelDepths().size()), 601);
   still.velocity = still.displacement;
   DegradationParams none;
-  SeismicRunOptions opt;
+  SeismicSimulationOptions opt;
   // Energy is conserved up to the equilibrium residual Newton leaves (ΔE = h/4·(v_n + v_n+1)ᵀ(r_n + r_n+1)):
   // iterate to 1e-12 of the force scale, a few iterations of the banded solve per step.
   opt.newmark.tolerance = 1e-12;
-  SeismicRun run(sys, still, none, opt);
+  SeismicSimulation run(sys, still, none, opt);
   Eigen::VectorXd u0 = 0.5 * sys.modes().shapes[0] / sys.modes().shapes[0].cwiseAbs().maxCoeff();  // 0.5 m at the top
   Eigen::VectorXd u1 = 0.2 * sys.modes().shapes[1] / sys.modes().shapes[1].cwiseAbs().maxCoeff();
   run.setInitialState(u0 + u1, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n)));
@@ -105,12 +105,12 @@ TEST(Degradation, DeltaIdenticallyOneReproducesTheNonDegradingRun) {
   DegradationParams unit = off;
   unit.enabled = true;
   unit.deltaF = 1.0;  // δ(D) = 1 + 0·shape = 1 exactly
-  SeismicRun a(sys, motion, off), b(sys, motion, unit);
+  SeismicSimulation a(sys, motion, off), b(sys, motion, unit);
   while (!a.advance(1000)) {
   }
   while (!b.advance(1000)) {
   }
-  const SeismicRunResult ra = a.result(), rb = b.result();
+  const SeismicSimulationResult ra = a.result(), rb = b.result();
   ASSERT_EQ(ra.peakHistory.size(), rb.peakHistory.size());
   for (std::size_t k = 0; k < ra.peakHistory.size(); ++k) ASSERT_EQ(ra.peakHistory[k], rb.peakHistory[k]) << k;
   for (std::size_t j = 0; j < ra.envelope.size(); ++j) ASSERT_EQ(ra.envelope[j], rb.envelope[j]);
@@ -121,10 +121,10 @@ TEST(Degradation, DeltaIdenticallyOneReproducesTheNonDegradingRun) {
   // With a real δ_f the same record degrades the springs and changes the response.
   DegradationParams on = unit;
   on.deltaF = 0.05;
-  SeismicRun c(sys, motion, on);
+  SeismicSimulation c(sys, motion, on);
   while (!c.advance(1000)) {
   }
-  const SeismicRunResult rc = c.result();
+  const SeismicSimulationResult rc = c.result();
   std::printf("non-degrading peak %.4g N m at z = %.1f m, DEL %.4g; degrading peak %.4g, min delta %.3f, max D %.3f\n",
               ra.peakMoment, ra.peakElevation, ra.del, rc.peakMoment, rc.minDelta, rc.maxDamage);
   EXPECT_LT(rc.minDelta, 1.0);
@@ -145,20 +145,20 @@ TEST(Degradation, SpringsAtFivePercentStillConverge) {
   failed.deltaF = 0.05;
   failed.initialDamage = 1.0;
   failed.csrThreshold = 1e9;  // no further damage: δ stays 0.05
-  SeismicRun run(sys, motion, failed);
+  SeismicSimulation run(sys, motion, failed);
   while (!run.advance(1000)) {
   }
-  const SeismicRunResult r = run.result();
+  const SeismicSimulationResult r = run.result();
   EXPECT_NEAR(r.minDelta, 0.05, 1e-15);
   EXPECT_TRUE(std::isfinite(r.peakMoment));
 
   MonopileModel weak = buildMonopileModel(iea(), SoilSpec{}, st);
   for (SoilSpringSite& s : weak.springs) s.spring.ultimate *= 0.05, s.spring.stiffness *= 0.05;
   const SeismicSystem weakSys(weak, st);
-  SeismicRun w(weakSys, motion, DegradationParams{});
+  SeismicSimulation w(weakSys, motion, DegradationParams{});
   while (!w.advance(1000)) {
   }
-  const SeismicRunResult rw = w.result();
+  const SeismicSimulationResult rw = w.result();
   std::printf("springs at 5 %%: peak %.6g N m at z = %.1f m (model with 5 %% springs: %.6g N m at z = %.1f m), "
               "%zu substepped samples, %zu Newton iterations for %zu steps\n",
               r.peakMoment, r.peakElevation, rw.peakMoment, rw.peakElevation, r.substeppedSamples, r.iterations, r.steps);

@@ -69,8 +69,8 @@ TEST(SeismicStudy, SmallCaseEndToEnd) {
   while (std::getline(runs, line)) ++lines;
   EXPECT_EQ(lines, 5);
 
-  const SeismicRunResult& x = out[3].result;
-  const SeismicRunResult y = decodeResult(encodeResult(x));
+  const SeismicSimulationResult& x = out[3].result;
+  const SeismicSimulationResult y = decodeResult(encodeResult(x));
   EXPECT_EQ(y.envelope, x.envelope);
   EXPECT_EQ(y.peakHistory, x.peakHistory);
   EXPECT_EQ(y.del, x.del);

@@ -1,4 +1,4 @@
-#include "RealizationRun.h"
+#include "RealizationTask.h"
 
 #include <mpi.h>
 
@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "BinaryStream.h"
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 #include "Log.h"
 #include "Consolidation.h"
 #include "Error.h"
@@ -57,7 +57,7 @@ std::vector<double> covPerSieve(const CampaignSpec& spec, std::size_t covIndex) 
 
 }  // namespace
 
-RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key)
+RealizationTask::RealizationTask(const CampaignSpec& spec, const TaskKey& key)
     : spec_(key.point.empty() ? spec : withPoint(spec, key.point)), key_(key) {
   result_.parameters = key.point;
   result_.covIndex = key.covIndex;
@@ -65,7 +65,7 @@ RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key)
   result_.cov = spec.sample.cov.at(key.covIndex).seedKey();
 }
 
-RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key, std::istream& in)
+RealizationTask::RealizationTask(const CampaignSpec& spec, const TaskKey& key, std::istream& in)
     : spec_(key.point.empty() ? spec : withPoint(spec, key.point)), key_(key) {
   using namespace binary;
   std::uint64_t magic = 0;
@@ -91,7 +91,7 @@ RealizationRun::RealizationRun(const CampaignSpec& spec, const TaskKey& key, std
   }
 }
 
-void RealizationRun::save(std::ostream& out) const {
+void RealizationTask::save(std::ostream& out) const {
   using namespace binary;
   put(out, kRunMagic);
   put(out, phase_);
@@ -108,15 +108,15 @@ void RealizationRun::save(std::ostream& out) const {
   if (!out) throw Error(ErrorKind::Runtime, "writing the task checkpoint failed");
 }
 
-double RealizationRun::expectedCost() const {
-  const CampaignPlan plan = planCampaign(spec_);
+double RealizationTask::expectedCost() const {
+  const CostEstimate plan = estimateCost(spec_);
   return plan.particles * plan.stepsPerCycle * plan.typicalCycles * static_cast<double>(spec_.test.csa.size());
 }
 
 // The user's own sample (sample.packing): realization r is file r mod count. consolidation.mode as_is
 // keeps it as it is (constant-volume re-stabilisation with the test law), reconsolidate runs the
 // servo and friction reduction to σ0 and e0 from it.
-void RealizationRun::prepareImported() {
+void RealizationTask::prepareImported() {
   const auto wall0 = std::chrono::steady_clock::now();
   const auto& files = spec_.sample.packings;
   const ImportedPacking& f = files[static_cast<std::size_t>(key_.realization) % files.size()];
@@ -149,7 +149,7 @@ void RealizationRun::prepareImported() {
   result_.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 }
 
-void RealizationRun::prepareSample() {
+void RealizationTask::prepareSample() {
   if (!spec_.sample.packings.empty()) return prepareImported();
   const auto wall0 = std::chrono::steady_clock::now();
   const std::uint64_t seed = spec_.seed;
@@ -177,8 +177,8 @@ void RealizationRun::prepareSample() {
   result_.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 }
 
-void RealizationRun::startTest() {
-  const CampaignPlan plan = planCampaign(spec_);
+void RealizationTask::startTest() {
+  const CostEstimate plan = estimateCost(spec_);
   TestRecord record;
   record.amplitude = spec_.test.csa.at(testIndex_);
   engine_.emplace(*consolidated_);
@@ -198,13 +198,13 @@ void RealizationRun::startTest() {
   watchCycles();
 }
 
-void RealizationRun::watchCycles() {
+void RealizationTask::watchCycles() {
   cyclesSeen_ = test_->cyclesCompleted();
   cycleMark_ = engine_->stepCount();
   stepsPerCycle_ = 1 / (result_.tests.back().frequency * engine_->timeStep());
 }
 
-void RealizationRun::finishTest(const std::string& failure) {
+void RealizationTask::finishTest(const std::string& failure) {
   TestRecord& record = result_.tests.back();
   if (test_) record.result = test_->result();  // none when the test was refused at its start
   if (const std::string w = representativenessWarning(static_cast<double>(result_.particles)); !w.empty())
@@ -221,7 +221,7 @@ void RealizationRun::finishTest(const std::string& failure) {
   }
 }
 
-bool RealizationRun::advance(std::uint64_t maxSteps) {
+bool RealizationTask::advance(std::uint64_t maxSteps) {
   if (phase_ == Phase::Sample) {
     try {
       prepareSample();
@@ -276,8 +276,8 @@ bool RealizationRun::advance(std::uint64_t maxSteps) {
 
 TaskFactory demTaskFactory() {
   return [](const CampaignSpec& spec, const TaskKey& key, std::istream* checkpoint) -> std::unique_ptr<Task> {
-    if (checkpoint) return std::make_unique<RealizationRun>(spec, key, *checkpoint);
-    return std::make_unique<RealizationRun>(spec, key);
+    if (checkpoint) return std::make_unique<RealizationTask>(spec, key, *checkpoint);
+    return std::make_unique<RealizationTask>(spec, key);
   };
 }
 

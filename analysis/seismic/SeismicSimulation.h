@@ -6,7 +6,7 @@
 // springs' initial stiffness (fixed: clamped), and the supports: one p-y spring + radiation dashpot per
 // embedded node, or a penalty clamp at the mudline for a fixed foundation.
 //
-// SeismicRun: total-displacement formulation with support excitation. A spring joins its pile node to
+// SeismicSimulation: total-displacement formulation with support excitation. A spring joins its pile node to
 // the free-field soil at its depth (SupportMotion: displacement and velocity per spring from the site
 // response): its force is δ·p(u − u_g) + c·(u̇ − u̇_g). The mass-proportional part of the Rayleigh
 // damping acts on the velocity relative to the mudline's free field (so a rigid translation with the
@@ -123,13 +123,13 @@ struct NewmarkOptions {
   int maxHalvings = 8;
 };
 
-struct SeismicRunOptions {
+struct SeismicSimulationOptions {
   NewmarkOptions newmark;
   DelOptions del;
   bool keepPeakHistory = true;  // keep the peak section's history in the result (else only its DEL)
 };
 
-struct SeismicRunResult {
+struct SeismicSimulationResult {
   double dt = 0;                       // [s] of the histories
   std::vector<double> elevation;       // node z [m]
   std::vector<double> envelope;        // max_t |M(z, t)| [N·m] per node
@@ -149,14 +149,14 @@ struct SeismicRunResult {
 };
 
 /// Serialization for sending a result between processes (same binary).
-std::string encodeResult(const SeismicRunResult& r);
-SeismicRunResult decodeResult(const std::string& bytes);
+std::string encodeResult(const SeismicSimulationResult& r);
+SeismicSimulationResult decodeResult(const std::string& bytes);
 
-class SeismicRun {
+class SeismicSimulation {
 public:
   /// Throws Error(BadInput) when the motion has the wrong number of channels or fewer than 2 samples.
-  SeismicRun(const SeismicSystem& system, const SupportMotion& motion, const DegradationParams& degradation,
-             const SeismicRunOptions& options = {});
+  SeismicSimulation(const SeismicSystem& system, const SupportMotion& motion, const DegradationParams& degradation,
+             const SeismicSimulationOptions& options = {});
 
   /// Starts from u, v instead of rest (tests: free vibration). Call before the first advance().
   void setInitialState(const Eigen::VectorXd& u, const Eigen::VectorXd& v);
@@ -166,7 +166,7 @@ public:
   bool advance(std::size_t samples);
   bool finished() const { return sample_ + 1 >= motion_->samples(); }
   /// The outputs (complete once finished()).
-  SeismicRunResult result() const;
+  SeismicSimulationResult result() const;
 
   std::size_t sample() const { return sample_; }
   const Eigen::VectorXd& displacement() const { return u_; }
@@ -186,7 +186,7 @@ private:
   const SeismicSystem* system_;
   const SupportMotion* motion_;
   DegradationParams degradation_;
-  SeismicRunOptions options_;
+  SeismicSimulationOptions options_;
   Eigen::VectorXd u_, v_, a_;            // committed
   Eigen::VectorXd uTrial_, vTrial_, aTrial_;
   std::vector<PySpring> springs_;

@@ -1,6 +1,7 @@
 #pragma once
-// The expanded plan of a campaign as `sgf-mc check` prints it: how many samples and tests, how their
-// seeds are made, and a rough cost. The farm's task list (mc/Plan) is built from the same spec.
+// A campaign's cost estimate, and the text `sgf-mc check` prints around it (checkText): how many samples
+// and tests, how their seeds are made, and what they cost. The farm's task list (mc/TaskList) is built
+// from the same spec.
 //
 // The cost is an estimate, checked against a measured run (jobs/examples/paper-fraction-report/,
 // within 10 %): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
@@ -31,7 +32,7 @@ inline double consolidationStepsAt(const NumericsSpec& n) {
   return n.fixedTimeStep > 0 ? kConsolidationSteps : kConsolidationSteps * 0.5 / n.timeStepFactor;
 }
 
-struct CampaignPlan {
+struct CostEstimate {
   std::size_t covLevels = 0, realizations = 0, samples = 0, csaCount = 0, tests = 0;
 
   double particles = 0;             // N per sample, requested or estimated from the PSD
@@ -65,18 +66,18 @@ struct CampaignPlan {
   std::vector<std::pair<std::string, std::uint64_t>> exampleSeeds;  // per stream, at cov[0], realization 0
 };
 
-CampaignPlan planCampaign(const CampaignSpec& spec);
+CostEstimate estimateCost(const CampaignSpec& spec);
 
 /// `check`'s line counting a campaign's samples, one function per campaign type (named by its row in
 /// io/Campaign.cc).
-std::string sweepSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
-std::string morrisSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
-std::string calibrateSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
-std::string convergenceSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan);
+std::string sweepSamplesLine(const CampaignSpec& spec, const CostEstimate& plan);
+std::string morrisSamplesLine(const CampaignSpec& spec, const CostEstimate& plan);
+std::string calibrateSamplesLine(const CampaignSpec& spec, const CostEstimate& plan);
+std::string convergenceSamplesLine(const CampaignSpec& spec, const CostEstimate& plan);
 
 /// The plan for people; `ranks` > 0 adds the wall time with that many working ranks.
-std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store, int ranks = 0);
+std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreState store, int ranks = 0);
 /// The same as JSON, with every resolved key of the spec (SI units).
-std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store);
+std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreState store);
 
 }  // namespace sgf

@@ -14,28 +14,28 @@
 
 namespace sgf {
 
-struct PlannedTask {
+struct TaskEntry {
   TaskKey key;
   double cov = 0;                    // the COV level's value (its seed key)
   std::uint64_t seedPsd = 0, seedRadii = 0, seedPlacement = 0;
   double expectedCost = 0;           // particle-steps
 };
 
-struct FarmPlan {
-  std::vector<PlannedTask> tasks;    // by index
+struct TaskList {
+  std::vector<TaskEntry> tasks;    // by index
   std::vector<std::size_t> order;    // indices, longest expected first, then by index
 };
 
-/// Expected cost of a task in particle-steps; the default is CampaignPlan's typical cost of one
+/// Expected cost of a task in particle-steps; the default is CostEstimate's typical cost of one
 /// sample's tests (N × steps per cycle × 20 cycles × CSAs), the same for every task of a sweep.
 using CostModel = std::function<double(const CampaignSpec&, const TaskKey&)>;
 
-FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost = {});
+TaskList makeTaskList(const CampaignSpec& spec, const CostModel& cost = {});
 
 /// The task of a (COV level, realization) pair.
 std::size_t taskIndex(const CampaignSpec& spec, std::size_t covIndex, std::int64_t realization);
 
 /// What the store keeps of the plan (layout, attributes, plan rows).
-StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const FarmPlan& plan);
+StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const TaskList& plan);
 
 }  // namespace sgf

@@ -6,7 +6,7 @@
 
 #include "Campaign.h"
 #include "FarmTestSupport.h"
-#include "Plan.h"
+#include "TaskList.h"
 #include "RandomStream.h"
 
 namespace sgf {
@@ -14,13 +14,13 @@ namespace {
 
 CampaignSpec campaign(const std::string& text) { return parseCampaign("/tmp/plan-test.yaml", text); }
 
-TEST(FarmPlan, OneTaskPerRealizationCovMajor) {
+TEST(TaskList, OneTaskPerRealizationCovMajor) {
   const CampaignSpec spec = campaign(test::fakeCampaign());
-  const FarmPlan plan = makeFarmPlan(spec);
+  const TaskList plan = makeTaskList(spec);
   ASSERT_EQ(plan.tasks.size(), 12u);
   ASSERT_EQ(plan.tasks.size(), spec.samples());
   for (std::size_t i = 0; i < plan.tasks.size(); ++i) {
-    const PlannedTask& t = plan.tasks[i];
+    const TaskEntry& t = plan.tasks[i];
     EXPECT_EQ(t.key.index, i);
     EXPECT_EQ(t.key.covIndex, i / 4);
     EXPECT_EQ(t.key.realization, static_cast<std::int64_t>(i % 4));
@@ -30,10 +30,10 @@ TEST(FarmPlan, OneTaskPerRealizationCovMajor) {
   }
 }
 
-TEST(FarmPlan, SeedsComeFromSeedCovValueAndRealizationOnly) {
+TEST(TaskList, SeedsComeFromSeedCovValueAndRealizationOnly) {
   const CampaignSpec spec = campaign(test::fakeCampaign(99));
-  const FarmPlan plan = makeFarmPlan(spec);
-  for (const PlannedTask& t : plan.tasks) {
+  const TaskList plan = makeTaskList(spec);
+  for (const TaskEntry& t : plan.tasks) {
     const auto r = static_cast<std::uint64_t>(t.key.realization);
     EXPECT_EQ(t.seedPsd, streamSeed(99, stream::kPsd, t.cov, r));
     EXPECT_EQ(t.seedRadii, streamSeed(99, stream::kRadii, t.cov, r));
@@ -42,9 +42,9 @@ TEST(FarmPlan, SeedsComeFromSeedCovValueAndRealizationOnly) {
   // Editing the COV list (a level removed, one added in front) changes no other realization's seeds.
   std::string edited = test::fakeCampaign(99);
   edited.replace(edited.find("[0, 0.05, 0.1]"), 14, "[0.2, 0.1, 0]");
-  const FarmPlan other = makeFarmPlan(campaign(edited));
-  for (const PlannedTask& a : plan.tasks)
-    for (const PlannedTask& b : other.tasks)
+  const TaskList other = makeTaskList(campaign(edited));
+  for (const TaskEntry& a : plan.tasks)
+    for (const TaskEntry& b : other.tasks)
       if (a.cov == b.cov && a.key.realization == b.key.realization) {
         EXPECT_EQ(a.seedPsd, b.seedPsd);
         EXPECT_EQ(a.seedRadii, b.seedRadii);
@@ -52,27 +52,27 @@ TEST(FarmPlan, SeedsComeFromSeedCovValueAndRealizationOnly) {
       }
   // Every seed differs from every other.
   std::vector<std::uint64_t> all;
-  for (const PlannedTask& t : plan.tasks) all.insert(all.end(), {t.seedPsd, t.seedRadii, t.seedPlacement});
+  for (const TaskEntry& t : plan.tasks) all.insert(all.end(), {t.seedPsd, t.seedRadii, t.seedPlacement});
   std::sort(all.begin(), all.end());
   EXPECT_EQ(std::adjacent_find(all.begin(), all.end()), all.end());
 }
 
-TEST(FarmPlan, LongestExpectedFirstThenByIndex) {
+TEST(TaskList, LongestExpectedFirstThenByIndex) {
   const CampaignSpec spec = campaign(test::fakeCampaign());
-  const FarmPlan plan = makeFarmPlan(spec, [](const CampaignSpec&, const TaskKey& k) {
+  const TaskList plan = makeTaskList(spec, [](const CampaignSpec&, const TaskKey& k) {
     return static_cast<double>(k.index % 3);  // 2, 1, 0 repeating
   });
   ASSERT_EQ(plan.order.size(), 12u);
   const std::vector<std::size_t> expected = {2, 5, 8, 11, 1, 4, 7, 10, 0, 3, 6, 9};
   EXPECT_EQ(plan.order, expected);
   // The default model: every task of a sweep costs the same, so the order is the index order.
-  const FarmPlan uniform = makeFarmPlan(spec);
+  const TaskList uniform = makeTaskList(spec);
   for (std::size_t i = 0; i < uniform.order.size(); ++i) EXPECT_EQ(uniform.order[i], i);
 }
 
-TEST(FarmPlan, StoreInfoCarriesThePlan) {
+TEST(TaskList, StoreInfoCarriesThePlan) {
   const CampaignSpec spec = campaign(test::fakeCampaign());
-  const StoreCreateInfo info = storeCreateInfo(spec, makeFarmPlan(spec));
+  const StoreCreateInfo info = storeCreateInfo(spec, makeTaskList(spec));
   EXPECT_EQ(info.layout.tasks, 12u);
   EXPECT_EQ(info.layout.csaCount, 2u);
   EXPECT_EQ(info.layout.cycleCap, 12u);

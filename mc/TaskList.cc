@@ -1,9 +1,9 @@
-#include "Plan.h"
+#include "TaskList.h"
 
 #include <algorithm>
 
 #include "BuildInfo.h"
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 #include "CampaignTypes.h"
 #include "RandomStream.h"
 
@@ -15,11 +15,11 @@ std::size_t taskIndex(const CampaignSpec& spec, std::size_t covIndex, std::int64
   return first + static_cast<std::size_t>(realization);
 }
 
-FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
-  FarmPlan plan;
+TaskList makeTaskList(const CampaignSpec& spec, const CostModel& cost) {
+  TaskList plan;
   double uniform = 0;
   if (!cost) {
-    const CampaignPlan p = planCampaign(spec);
+    const CostEstimate p = estimateCost(spec);
     uniform = p.particles * p.stepsPerCycle * p.typicalCycles * static_cast<double>(spec.test.csa.size());
   }
   if (const auto pointsOf = campaignTypeActions(spec.type).points) {
@@ -31,13 +31,13 @@ FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
     std::vector<double> pointCost(points.size(), uniform);
     for (std::size_t i = 0; i < points.size() && !cost; ++i)
       if (!points[i].empty()) {
-        const CampaignPlan p = planCampaign(withPoint(spec, points[i]));
+        const CostEstimate p = estimateCost(withPoint(spec, points[i]));
         pointCost[i] = p.particles * p.stepsPerCycle * p.typicalCycles * static_cast<double>(spec.test.csa.size());
       }
     const double cov = spec.sample.cov[0].seedKey();
     for (std::size_t i = 0; i < points.size(); ++i)
       for (std::size_t r = 0; r < seeds; ++r) {
-        PlannedTask t;
+        TaskEntry t;
         t.key.index = i * seeds + r;
         t.key.covIndex = 0;
         t.key.realization = static_cast<std::int64_t>(r);
@@ -53,7 +53,7 @@ FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
   for (std::size_t c = 0; !campaignTypeActions(spec.type).points && c < spec.sample.cov.size(); ++c) {
     const double cov = spec.sample.cov[c].seedKey();
     for (std::int64_t r = 0; r < spec.sample.realizationsOf(c); ++r) {
-      PlannedTask t;
+      TaskEntry t;
       t.key.index = taskIndex(spec, c, r);
       t.key.covIndex = c;
       t.key.realization = r;
@@ -74,7 +74,7 @@ FarmPlan makeFarmPlan(const CampaignSpec& spec, const CostModel& cost) {
   return plan;
 }
 
-StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const FarmPlan& plan) {
+StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const TaskList& plan) {
   StoreCreateInfo info;
   info.layout = storeLayout(spec);
   info.campaignYaml = spec.sourceText;
@@ -95,7 +95,7 @@ StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const FarmPlan& plan) 
   info.csa = spec.test.csa;
   info.sieveSize = spec.material.sieveSize;
   info.targetPercentFiner = spec.material.percentFiner;
-  for (const PlannedTask& t : plan.tasks) {
+  for (const TaskEntry& t : plan.tasks) {
     StorePlanRow row;
     row.covIndex = t.key.covIndex;
     row.realization = t.key.realization;

@@ -15,11 +15,11 @@
 
 namespace sgf {
 
-class RealizationRun final : public Task {
+class RealizationTask final : public Task {
 public:
-  RealizationRun(const CampaignSpec& spec, const TaskKey& key);
+  RealizationTask(const CampaignSpec& spec, const TaskKey& key);
   /// Resumes from a checkpoint written by save().
-  RealizationRun(const CampaignSpec& spec, const TaskKey& key, std::istream& checkpoint);
+  RealizationTask(const CampaignSpec& spec, const TaskKey& key, std::istream& checkpoint);
 
   bool advance(std::uint64_t maxSteps) override;
   void save(std::ostream& out) const override;

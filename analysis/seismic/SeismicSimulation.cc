@@ -1,4 +1,4 @@
-#include "SeismicRun.h"
+#include "SeismicSimulation.h"
 
 #include <algorithm>
 #include <chrono>
@@ -83,10 +83,10 @@ SeismicSystem::SeismicSystem(MonopileModel model, const StructureSpec& structure
   massInfluence_ = mass_.multiply(r);
 }
 
-// ---- SeismicRun ---------------------------------------------------------------------------------------
+// ---- SeismicSimulation ---------------------------------------------------------------------------------------
 
-SeismicRun::SeismicRun(const SeismicSystem& system, const SupportMotion& motion, const DegradationParams& degradation,
-                       const SeismicRunOptions& options)
+SeismicSimulation::SeismicSimulation(const SeismicSystem& system, const SupportMotion& motion, const DegradationParams& degradation,
+                       const SeismicSimulationOptions& options)
     : system_(&system), motion_(&motion), degradation_(degradation), options_(options) {
   if (motion.channels() != system.channelDepths().size() || motion.velocity.rows() != motion.displacement.rows() ||
       motion.velocity.cols() != motion.displacement.cols())
@@ -114,7 +114,7 @@ SeismicRun::SeismicRun(const SeismicSystem& system, const SupportMotion& motion,
   record();
 }
 
-void SeismicRun::setInitialState(const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+void SeismicSimulation::setInitialState(const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
   if (sample_ != 0 || steps_ != 0) throw Error(ErrorKind::Runtime, "seismic run: initial state set after the start");
   u_ = u;
   v_ = v;
@@ -138,7 +138,7 @@ void SeismicRun::setInitialState(const Eigen::VectorXd& u, const Eigen::VectorXd
   record();
 }
 
-void SeismicRun::ground(double s, Eigen::VectorXd& dg, Eigen::VectorXd& vg) const {
+void SeismicSimulation::ground(double s, Eigen::VectorXd& dg, Eigen::VectorXd& vg) const {
   const std::size_t last = motion_->samples() - 1;
   double k0d = std::floor(s);
   if (k0d < 0) k0d = 0;
@@ -158,7 +158,7 @@ void SeismicRun::ground(double s, Eigen::VectorXd& dg, Eigen::VectorXd& vg) cons
   }
 }
 
-bool SeismicRun::advance(std::size_t samples) {
+bool SeismicSimulation::advance(std::size_t samples) {
   const auto t0 = std::chrono::steady_clock::now();
   const int sub = options_.newmark.substeps;
   for (std::size_t i = 0; i < samples && !finished(); ++i) {
@@ -178,7 +178,7 @@ bool SeismicRun::advance(std::size_t samples) {
 }
 
 // One step from fractional sample s0 to s1; on failure, two halves (recursively).
-void SeismicRun::step(double s0, double s1, int depth) {
+void SeismicSimulation::step(double s0, double s1, int depth) {
   const double h = (s1 - s0) * motion_->dt;
   Eigen::VectorXd dg, vg;
   ground(s1, dg, vg);
@@ -207,7 +207,7 @@ void SeismicRun::step(double s0, double s1, int depth) {
   step(mid, s1, depth + 1);
 }
 
-bool SeismicRun::newton(double h, const Eigen::VectorXd& dg, const Eigen::VectorXd& vg, double vRef, std::string& why) {
+bool SeismicSimulation::newton(double h, const Eigen::VectorXd& dg, const Eigen::VectorXd& vg, double vRef, std::string& why) {
   const SeismicSystem& sys = *system_;
   const BandedMatrix& M = sys.mass();
   const BandedMatrix& C = sys.damping();
@@ -295,7 +295,7 @@ bool SeismicRun::newton(double h, const Eigen::VectorXd& dg, const Eigen::Vector
   return false;
 }
 
-void SeismicRun::commitStep(double h, const Eigen::VectorXd& dg, const Eigen::VectorXd& vg) {
+void SeismicSimulation::commitStep(double h, const Eigen::VectorXd& dg, const Eigen::VectorXd& vg) {
   (void)dg;
   (void)vg;
   // newton() left the springs' trial and (aTrial_, vTrial_) at the converged uTrial_.
@@ -323,7 +323,7 @@ void SeismicRun::commitStep(double h, const Eigen::VectorXd& dg, const Eigen::Ve
   }
 }
 
-void SeismicRun::record() {
+void SeismicSimulation::record() {
   const SeismicSystem& sys = *system_;
   sys.model().beam.nodalMoments(u_, moments_);
   for (std::size_t j = 0; j < moments_.size(); ++j) envelope_[j] = std::max(envelope_[j], std::abs(moments_[j]));
@@ -337,8 +337,8 @@ void SeismicRun::record() {
     maxMud_ = std::max(maxMud_, std::abs(u_[static_cast<Eigen::Index>(BeamModel::uDof(m.mudlineNode))] - ref));
 }
 
-SeismicRunResult SeismicRun::result() const {
-  SeismicRunResult r;
+SeismicSimulationResult SeismicSimulation::result() const {
+  SeismicSimulationResult r;
   const SeismicSystem& sys = *system_;
   const std::size_t nodes = sys.model().beam.nodes();
   r.dt = motion_->dt;
@@ -376,7 +376,7 @@ SeismicRunResult SeismicRun::result() const {
 
 // ---- serialization ------------------------------------------------------------------------------------
 
-std::string encodeResult(const SeismicRunResult& r) {
+std::string encodeResult(const SeismicSimulationResult& r) {
   std::ostringstream out(std::ios::binary);
   using namespace binary;
   put(out, r.dt);
@@ -401,10 +401,10 @@ std::string encodeResult(const SeismicRunResult& r) {
   return out.str();
 }
 
-SeismicRunResult decodeResult(const std::string& bytes) {
+SeismicSimulationResult decodeResult(const std::string& bytes) {
   std::istringstream in(bytes, std::ios::binary);
   using namespace binary;
-  SeismicRunResult r;
+  SeismicSimulationResult r;
   std::uint64_t u = 0;
   std::int64_t i = 0;
   get(in, r.dt);

@@ -1,4 +1,4 @@
-#include "CampaignPlan.h"
+#include "CostEstimate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -61,8 +61,8 @@ std::string covText(const CovLevel& c) {
 
 }  // namespace
 
-CampaignPlan planCampaign(const CampaignSpec& spec) {
-  CampaignPlan plan;
+CostEstimate estimateCost(const CampaignSpec& spec) {
+  CostEstimate plan;
   plan.covLevels = spec.sample.cov.size();
   plan.realizations = static_cast<std::size_t>(spec.sample.realizations);
   plan.samples = spec.samples();
@@ -157,7 +157,7 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
 
 // ---- `check`'s samples line, one per campaign type (their rows in io/Campaign.cc) ---------------------
 
-std::string sweepSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+std::string sweepSamplesLine(const CampaignSpec& spec, const CostEstimate& plan) {
   std::vector<std::string> covs;
   for (const CovLevel& level : spec.sample.cov) covs.push_back(covText(level));
   std::ostringstream o;
@@ -173,7 +173,7 @@ std::string sweepSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan)
   return o.str();
 }
 
-std::string morrisSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+std::string morrisSamplesLine(const CampaignSpec& spec, const CostEstimate& plan) {
   std::ostringstream o;
   o << spec.points() << " Morris points (" << spec.morris.trajectories << " trajectories x "
     << spec.morris.parameters.size() + 1 << ", " << spec.morris.levels << " levels) x "
@@ -181,7 +181,7 @@ std::string morrisSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan
   return o.str();
 }
 
-std::string calibrateSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+std::string calibrateSamplesLine(const CampaignSpec& spec, const CostEstimate& plan) {
   std::ostringstream o;
   o << "a budget of " << spec.points()
     << (spec.calibrate.method == CalibrationMethod::Simplex ? " Nelder-Mead" : " Gauss-Newton") << " evaluations x "
@@ -190,7 +190,7 @@ std::string calibrateSamplesLine(const CampaignSpec& spec, const CampaignPlan& p
   return o.str();
 }
 
-std::string convergenceSamplesLine(const CampaignSpec& spec, const CampaignPlan& plan) {
+std::string convergenceSamplesLine(const CampaignSpec& spec, const CostEstimate& plan) {
   std::vector<std::string> ladders;
   for (const ConvergenceLadder& l : spec.convergence.ladders)
     ladders.push_back(l.name + " (" + std::to_string(l.values.size()) + ")");
@@ -200,7 +200,7 @@ std::string convergenceSamplesLine(const CampaignSpec& spec, const CampaignPlan&
   return o.str();
 }
 
-std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store, int ranks) {
+std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreState store, int ranks) {
   std::ostringstream o;
   const MaterialSpec& m = spec.material;
   const SamplingSpec& s = spec.sample;
@@ -359,7 +359,7 @@ std::string planText(const CampaignSpec& spec, const CampaignPlan& plan, StoreSt
   return o.str();
 }
 
-std::string planJson(const CampaignSpec& spec, const CampaignPlan& plan, StoreState store) {
+std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreState store) {
   using nlohmann::json;
   const MaterialSpec& m = spec.material;
   json covs = json::array();
