@@ -24,8 +24,8 @@ namespace sgf {
 
 // Below kMinParticles a periodic sample has too few grains to carry load through a contact network; below
 // kRepresentativeParticles it is accepted with a warning (in check's plan, the triaxial JSON and every test
-// record of the store): N_U was measured to settle (within the sample scatter) from about 1000 particles on
-// towards the paper's 3000-particle RVE.
+// record of the store): below it the scatter of N_U between samples exceeds 25 %, and the 3000-particle
+// RVE of the paper is itself 6–16 % above 8000 particles in N_U (jobs/examples/convergence-particles-report).
 inline constexpr std::int64_t kMinParticles = 50;
 inline constexpr std::int64_t kRepresentativeParticles = 1000;
 inline constexpr std::int64_t kMaxParticles = 5'000'000;  // the sample generator's own cap

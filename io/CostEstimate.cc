@@ -61,7 +61,9 @@ std::string covText(const CovLevel& c) {
 
 }  // namespace
 
-CostEstimate estimateCost(const CampaignSpec& spec) {
+namespace {
+
+CostEstimate estimate(const CampaignSpec& spec, bool eachPoint) {
   CostEstimate plan;
   plan.covLevels = spec.sample.cov.size();
   plan.realizations = static_cast<std::size_t>(spec.sample.realizations);
@@ -149,11 +151,31 @@ CostEstimate estimateCost(const CampaignSpec& spec) {
   plan.parts = parts >= 2 ? static_cast<int>(std::min(parts, 1048576.0)) : 1;
   plan.threadsPerTask = plan.parts > 1 ? std::min(plan.parts, taskThreads(spec)) : 1;
 
+  // A convergence study's rungs cost what their own settings cost: a particle ladder of 1000, 3000 and
+  // 8000 costs 12000/9000 of three rungs at the campaign's 3000, a time-step ladder 1/c per rung.
+  if (eachPoint && spec.type == CampaignType::Convergence) {
+    const double seeds = static_cast<double>(spec.seedsPerPoint());
+    plan.particleStepsTypical = plan.particleStepsUpper = plan.consolidationParticleSteps = 0;
+    for (const std::vector<double>& point : spec.convergence.points) {
+      const CostEstimate p = estimate(withPoint(spec, point), false);
+      const double perSample = seeds / static_cast<double>(p.samples);
+      plan.particleStepsTypical += p.particleStepsTypical * perSample;
+      plan.particleStepsUpper += p.particleStepsUpper * perSample;
+      plan.consolidationParticleSteps += p.consolidationParticleSteps * perSample;
+    }
+    plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
+    plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
+  }
+
   const double cov0 = spec.sample.cov.front().seedKey();
   for (std::string_view name : {stream::kPsd, stream::kRadii, stream::kPlacement})
     plan.exampleSeeds.emplace_back(std::string(name), streamSeed(spec.seed, name, cov0, 0));
   return plan;
 }
+
+}  // namespace
+
+CostEstimate estimateCost(const CampaignSpec& spec) { return estimate(spec, true); }
 
 // ---- `check`'s samples line, one per campaign type (their rows in io/Campaign.cc) ---------------------
 

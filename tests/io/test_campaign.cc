@@ -515,6 +515,25 @@ TEST(CampaignTypes, RowsCountPointsAndSeeds) {
   EXPECT_EQ(c.pointParameters()[0].name, "particles");
 }
 
+// A convergence study's cost is its rungs' own: a particle ladder costs what sweeps of each rung's
+// particle count cost, not every rung at the campaign's count.
+TEST(CampaignTypes, AParticleLadderCostsItsRungs) {
+  TempDir dir;
+  const std::string common = "schema: 1\nmaterial: {file: ottawa_f65}\ntest: {csa_percent: [0.1, 0.4]}\n";
+  const CampaignSpec ladder = load(dir, common + "campaign: {type: convergence}\nsample: {cov: [0], particles: 3000}\n"
+                                                 "convergence:\n  seeds: 4\n  settings:\n"
+                                                 "    - {name: particles, values: [1000, 3000]}\n");
+  const auto sweep = [&](int n) {
+    return estimateCost(load(dir, common + "sample: {cov: [0], realizations: 4, particles: " + std::to_string(n) + "}\n"));
+  };
+  const CostEstimate l = estimateCost(ladder), a = sweep(1000), b = sweep(3000);
+  EXPECT_NEAR(l.particleStepsTypical, a.particleStepsTypical + b.particleStepsTypical, 1e-9 * l.particleStepsTypical);
+  EXPECT_NEAR(l.particleStepsUpper, a.particleStepsUpper + b.particleStepsUpper, 1e-9 * l.particleStepsUpper);
+  EXPECT_NEAR(l.consolidationParticleSteps, a.consolidationParticleSteps + b.consolidationParticleSteps,
+              1e-9 * l.consolidationParticleSteps);
+  EXPECT_LT(l.particleStepsTypical, 0.7 * 2 * b.particleStepsTypical);  // not both rungs at 3000
+}
+
 TEST(Campaign, ReferenceExampleIsValid) {
   const std::string readme = test::readText(SGF_SOURCE_DIR "/io/campaign-reference.md");
   const std::size_t section = readme.find("<!-- campaign-reference -->");
