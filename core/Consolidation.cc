@@ -93,12 +93,29 @@ void settle(Engine& e, const ConsolidationOptions& o, const std::function<bool()
   }
 }
 
+// The consolidation's damping for the scope of consolidate(), the engine's own again after it, also
+// when a stage throws.
+class DampingDuring {
+ public:
+  DampingDuring(Engine& e, double damping) : e_(e), own_(e.settings().damping) {
+    if (damping >= 0) e_.setDamping(damping);
+  }
+  ~DampingDuring() { e_.setDamping(own_); }
+  DampingDuring(const DampingDuring&) = delete;
+  DampingDuring& operator=(const DampingDuring&) = delete;
+
+ private:
+  Engine& e_;
+  double own_;
+};
+
 }  // namespace
 
 ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated, const ConsolidationOptions& o) {
   ConsolidationResult r;
   const std::uint64_t start = engine.stepCount();
   r.voidRatioBefore = engine.voidRatio();
+  const DampingDuring damping(engine, o.damping);
   ContactParams law = calibrated;
   law.frictionDeg = o.initialFrictionDeg;
   Watch watch(engine, o);
@@ -115,6 +132,7 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   CompressionResult c = compressIsotropically(engine, watched(servo(o)));
   if (!c.converged) notSettled(engine, o, o.initialFrictionDeg);
   r.voidRatioInitial = engine.voidRatio();
+  r.compressionSteps = engine.stepCount() - start;
   if (r.voidRatioInitial < o.targetVoidRatio) {
     // Soft contacts at σ0 overlap so much that e (overlaps ignored) falls: then friction is not the fix.
     const double overlap = engine.meanRelativeOverlap();
@@ -147,6 +165,7 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
       notSettled(engine, o, mu);
   }
   r.frictionAtTargetDeg = mu;
+  r.reductionSteps = engine.stepCount() - start - r.compressionSteps;
 
   // 3. Calibrated parameters at constant volume, re-servo when p drifted.
   engine.setContactParams(calibrated);
@@ -162,6 +181,7 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   r.coordination = engine.coordinationNumber();
   r.unbalanced = engine.unbalancedForceRatio();
   r.steps = engine.stepCount() - start;
+  r.finalSteps = r.steps - r.compressionSteps - r.reductionSteps;
   return r;
 }
 

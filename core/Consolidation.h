@@ -26,6 +26,9 @@ struct ConsolidationOptions {
   double pressureTolerance = 0.01;     // |σ_kk − σ0|/σ0 for equilibrium
   double unbalancedTolerance = 1e-3;   // unbalanced-force ratio for equilibrium
   double maxStrainPerStep = 1e-4;      // servo cap per step
+  // λ of the local damping during steps 1–3 (< 0: the engine's own, which the test uses); the engine's
+  // is restored at the end, so only the path to equilibrium changes, not the test.
+  double damping = -1;
   std::uint64_t maxStepsPerStage = 2'000'000;
   // Polled every 100 steps in every stage: true throws Error(Interrupted) (the run drops the task
   // and a resume consolidates it again, bit-identically).
@@ -54,6 +57,9 @@ struct ConsolidationResult {
   int frictionSteps = 0;
   bool reServoed = false;
   std::uint64_t steps = 0;
+  // Where the steps went: step 1 (compression at the initial friction), step 2 (the friction
+  // reductions) and step 3 (the swap's settling and any re-servo); they sum to `steps`.
+  std::uint64_t compressionSteps = 0, reductionSteps = 0, finalSteps = 0;
 };
 
 /// Runs the procedure on `engine` (a cloud, any contact law set) and leaves it with `calibrated`.

@@ -52,7 +52,7 @@ const yaml::KeyIndex kCommonSchema = {
     {"consolidation",
      {"sigma0_kPa", "e0", "initial_friction_deg", "friction_factor", "friction_step_deg", "min_friction_deg",
       "rolling_during_compression", "pressure_tolerance", "unbalanced_tolerance", "max_strain_per_step", "max_steps",
-      "mode", "restabilise_steps", "restabilise_change"}},
+      "damping", "mode", "restabilise_steps", "restabilise_change"}},
     {"test",
      {"csa_percent", "frequency_Hz", "time_scaling", "target_inertial_number", "scale_each_csa", "max_cycles", "cycles_after_first",
       "delta_f", "p_ratio", "nu_criterion", "fractional_nu", "time_step_factor"}},
@@ -425,6 +425,7 @@ void readConsolidation(const MapReader& root, ConsolidationSpec& c) {
   c.unbalancedTolerance = m.number("unbalanced_tolerance", 1e-3, Range::positive(1));
   c.maxStrainPerStep = m.number("max_strain_per_step", 1e-4, Range::positive(0.1));
   c.maxSteps = m.integer("max_steps", 2'000'000, 1, 1'000'000'000'000);
+  c.damping = m.has("damping") ? m.number("damping", 0.2, Range{0, 1, false, true, ""}) : -1;
   c.mode = m.choice("mode", 0, {"reconsolidate", "as_is"}) == 0 ? ConsolidationMode::Reconsolidate : ConsolidationMode::AsIs;
   c.restabiliseSteps = m.integer("restabilise_steps", 100'000, 1000, 1'000'000'000'000, "steps");
   c.restabiliseChange = m.number("restabilise_change", 0.002, Range::closed(0, 1));
@@ -1064,6 +1065,7 @@ ConsolidationOptions consolidationOptions(const CampaignSpec& spec) {
   out.pressureTolerance = c.pressureTolerance;
   out.unbalancedTolerance = c.unbalancedTolerance;
   out.maxStrainPerStep = c.maxStrainPerStep;
+  out.damping = c.damping;
   out.maxStepsPerStage = static_cast<std::uint64_t>(c.maxSteps);
   return out;
 }

@@ -134,6 +134,7 @@ struct ConsolidationSpec {
   double pressureTolerance = 0.01;        // |p − σ0|/σ0 [-]
   double unbalancedTolerance = 1e-3;      // unbalanced-force ratio [-]
   double maxStrainPerStep = 1e-4;         // servo cap of |L_kk|·Δt [-]
+  double damping = -1;                    // local damping λ while consolidating [-]; < 0: numerics.damping
   std::int64_t maxSteps = 2'000'000;      // per servo stage
 };
 
@@ -312,6 +313,10 @@ inline constexpr double kDefaultTestTimeStepFactor = 0.7;
 /// c during the cyclic test: test.time_step_factor; else numerics.time_step_factor if the campaign gives
 /// it (a campaign that lowers c for stability lowers it everywhere); else kDefaultTestTimeStepFactor.
 double testTimeStepFactor(const CampaignSpec& spec);
+/// λ while consolidating: consolidation.damping, else numerics.damping.
+inline double consolidationDamping(const CampaignSpec& spec) {
+  return spec.consolidation.damping >= 0 ? spec.consolidation.damping : spec.numerics.damping;
+}
 /// The target PSD (sizes in m).
 ParticleSizeDistribution targetPsd(const CampaignSpec& spec);
 /// The sample generator's spec: policy, N, cell, e0, cloud, drawing, fines size.

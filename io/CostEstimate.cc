@@ -281,7 +281,7 @@ std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreS
     << (c.frictionStepDeg > 0 ? "in " + num(c.frictionStepDeg) + " deg steps"
                               : "tan(friction) x " + num(c.frictionFactor) + " per step, 0 below " +
                                     num(c.minFrictionDeg) + " deg")
-    << "\n";
+    << ", damping " << num(consolidationDamping(spec)) << "\n";
   o << "  contact:       " << toString(k.law) << " ";
   if (k.law == StiffnessLaw::PressureScaled)
     o << "k " << num(k.k) << " 1/m";
@@ -446,6 +446,7 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
         {"pressure_tolerance", c.pressureTolerance},
         {"unbalanced_tolerance", c.unbalancedTolerance},
         {"max_steps", c.maxSteps},
+        {"damping", consolidationDamping(spec)},
         {"mode", toString(c.mode)},
         {"restabilise_steps", c.restabiliseSteps},
         {"restabilise_change", c.restabiliseChange}}},

@@ -127,6 +127,8 @@ int runTriaxial(const TriaxialOptions& o) {
   j["fines_percent"] = r.byMass.fines;
   j["scale_factor"] = r.scaleFactor;
   j["consolidation_steps"] = c.steps;
+  j["consolidation_stage_steps"] = {{"compression", c.compressionSteps}, {"friction_reduction", c.reductionSteps}, {"final", c.finalSteps}};
+  j["friction_steps"] = c.frictionSteps;
   j["time_step_s"] = timeStep;
   j["consolidation_mode"] = spec.sample.packings.empty() ? "generated" : toString(spec.consolidation.mode);
   j["before"] = {{"void_ratio", c.voidRatioBefore}, {"p_Pa", c.pressureBefore}, {"coordination", c.coordinationBefore}};

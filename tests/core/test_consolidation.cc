@@ -38,6 +38,39 @@ TEST(Consolidation, ReachesSigma0AndE0AndEndsWithTheCalibratedLaw) {
   }
 }
 
+// consolidation.damping: the same procedure to the same σ0 and e0 under another damping, which changes
+// the path (how fast the grains rearrange, so the steps) but not the state reached; the engine's own
+// damping (the test's) is back afterwards, also when a stage is interrupted. The stage counts add up.
+TEST(Consolidation, ItsOwnDampingChangesOnlyThePathAndTheTestKeepsTheEngines) {
+  ContactParams calibrated = test::law(true, 15);
+  std::uint64_t steps[2] = {0, 0};
+  for (const int light : {0, 1}) {
+    Engine e = test::cloud(600, 0.3, Mat3::Identity(), calibrated, test::settings(1e13, 0.2), 11);
+    ConsolidationOptions o;
+    o.targetVoidRatio = 0.62;
+    if (light) o.damping = 0.05;
+    const ConsolidationResult r = consolidate(e, calibrated, o);
+    EXPECT_EQ(e.settings().damping, 0.2);
+    EXPECT_NEAR(r.pressure, o.sigma0, 0.01 * o.sigma0);
+    EXPECT_NEAR(r.voidRatio, 0.62, 0.002);
+    EXPECT_LE(r.unbalanced, 1e-3);
+    EXPECT_GT(r.compressionSteps, 0u);
+    EXPECT_GT(r.reductionSteps, 0u);
+    EXPECT_GT(r.finalSteps, 0u);
+    EXPECT_EQ(r.compressionSteps + r.reductionSteps + r.finalSteps, r.steps);
+    steps[light] = r.steps;
+  }
+  EXPECT_NE(steps[1], steps[0]);
+  Engine e = test::cloud(600, 0.3, Mat3::Identity(), calibrated, test::settings(1e13, 0.2), 11);
+  ConsolidationOptions o;
+  o.targetVoidRatio = 0.62;
+  o.damping = 0.05;
+  int polls = 0;
+  o.stopRequested = [&] { return ++polls >= 5; };
+  EXPECT_THROW(consolidate(e, calibrated, o), Error);
+  EXPECT_EQ(e.settings().damping, 0.2);
+}
+
 // A signal must take effect within a slice of the farm, also inside consolidation (one unsplittable
 // slice): the poll is asked every 100 steps of every stage, and a yes ends it at once.
 TEST(Consolidation, AStopRequestEndsItWithinAHundredSteps) {
