@@ -189,6 +189,7 @@ consolidation:
   friction_step_deg: 2
   rolling_during_compression: true
   max_steps: 1e5
+  damping: 0.6
 numerics:
   density_kg_m3: 2.0e12
   damping: 0.1
@@ -228,6 +229,8 @@ sample:
   EXPECT_DOUBLE_EQ(c.frictionStepDeg, 2);
   EXPECT_TRUE(c.rollingDuringCompression);
   EXPECT_EQ(c.maxStepsPerStage, 100000u);
+  EXPECT_DOUBLE_EQ(c.damping, 0.6);  // while consolidating; the test keeps numerics.damping (e.damping above)
+  EXPECT_DOUBLE_EQ(consolidationDamping(s), 0.6);
   const CyclicTestOptions t = cyclicTestOptions(s, s.test.csa[1]);
   EXPECT_DOUBLE_EQ(t.csa, 0.001);
   EXPECT_DOUBLE_EQ(t.frequency, 0.1);
@@ -409,6 +412,23 @@ TEST(Campaign, ContactLawFileWithOverrides) {
     EXPECT_NE(std::string(e.what()).find("contact.friction_deg"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load(dir, "schema: 1\ncontact: {file: no_such_law}\n"), Error);
+}
+
+// Without consolidation.damping the consolidation damps as the test does; 1 (no motion at all) is refused
+// naming the key and the accepted range.
+TEST(Campaign, ConsolidationDampingDefaultsToTheTestsAndIsBounded) {
+  TempDir dir;
+  const CampaignSpec s = load(dir, "schema: 1\nnumerics: {damping: 0.3}\n");
+  EXPECT_LT(consolidationOptions(s).damping, 0);  // the engine's own
+  EXPECT_DOUBLE_EQ(consolidationDamping(s), 0.3);
+  try {
+    load(dir, "schema: 1\nconsolidation: {damping: 1}\n");
+    FAIL() << "accepted a damping of 1";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("consolidation.damping"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0, 1)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CostEstimate, CellPolicies) {
