@@ -3,8 +3,8 @@
 // and tests, how their seeds are made, and what they cost. The farm's task list (mc/TaskList) is built
 // from the same spec.
 //
-// The cost is an estimate, checked against a measured run (jobs/examples/paper-fraction-report/,
-// within 10 %): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
+// The cost is an estimate, checked against the paper's whole sweep as run (jobs/examples/paper-report/:
+// particle-steps within 2 %, CPU time within 5 %): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
 // 0.1 % of the drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps
 // N × (Σ over CSAs of steps per cycle × typical cycles + the consolidation's steps), at a measured rate
 // per core. The typical cycles of a test at CSA c are 1 + 6·(0.2 %/c)^1.1: the calibrated law
@@ -21,9 +21,9 @@
 
 namespace sgf {
 
-// Per CPU-second, consolidation and I/O included: 8.5e6 measured over a whole paper-fraction run
-// (jobs/examples/paper-fraction-report/) on a machine shared with builds; 7.4e6 with the engine before.
-inline constexpr double kParticleStepsPerCoreSecond = 8.5e6;
+// Per CPU-second, consolidation and I/O included: 8.17e6 measured over the paper's whole sweep, 510 tests
+// on 2 ranks (jobs/examples/paper-report/); a 6-sample fraction of it had given 8.5e6.
+inline constexpr double kParticleStepsPerCoreSecond = 8.2e6;
 /// Typical cycles of a test at single-amplitude axial strain `csa` (0.002 = 0.2 %), before the cycle cap.
 inline double typicalCyclesAt(double csa) { return 1 + 6 * std::pow(0.002 / csa, 1.1); }
 inline constexpr double kConsolidationSteps = 7e4;  // per sample at c = 0.5: 51,000–80,000 measured at 3000 and 8000 particles
