@@ -5,20 +5,13 @@
 // Why: one contact is a chain of dependent square roots and divisions (distance, normal, the two
 // rotations into the contact plane, the caps) a few hundred cycles long, and a contact's 600
 // instructions overflow the out-of-order window, so the one-pair loop ran at the chain's latency.
-// Lane by lane this is the law of CundallStrack.h without contraction, in a different order in four
-// places, each to take divisions or additions off the hot loop (tests/core/test_contact_batch.cc
-// compares it pair by pair with the one-pair law within a few ulps of each quantity's terms, and the
-// two instruction sets with each other bit for bit):
-// - the normal is the branch times 1/|l| (one division instead of three);
-// - the two slip losses share one division (1/(2·k_t·k_r));
-// - a pair's torque on i and on j is summed here (shear arm, rolling and twisting moment), so the
-//   engine adds one vector to each particle instead of two or three;
-// - the stress moment Σ f ⊗ l and the dissipations are summed here over every batch, in four lanes
-//   (pair m in lane m mod 4, the same on either instruction set), not one pair at a time by the engine.
+// Lane by lane this is the same IEEE arithmetic as the scalar law, in the same order (no contraction,
+// no reassociation; the caps are selects of values computed either way), so the trajectory is
+// bit-identical to the scalar loop it replaced (tests/core/test_contact_batch.cc checks it pair by pair).
 // The engine writes the geometry and the histories into the batch, points it at its particle arrays
 // (the law reads velocities and springs from them by index: copying them into the batch cost more than
-// the law's own arithmetic), calls evaluate(), and adds the forces and torques to the particles in
-// candidate order, which fixes every sum: a run is bit-identical on the same binary.
+// the law's own arithmetic), calls evaluate(), and adds the outputs to the particles in candidate order,
+// which fixes every sum.
 #include <cmath>
 #include <cstdint>
 
@@ -41,22 +34,12 @@ struct ContactBatch {
   double sx[kSize], sy[kSize], sz[kSize];     // shear force in, then out
   double mx[kSize], my[kSize], mz[kSize];     // rolling moment in, then out
   double mt[kSize];                           // twisting moment in, then out
-  // Outputs: the force on j; the torque on i, a_i·(F_s × n) − M_r − M_tw·n, and on j,
-  // a_j·(F_s × n) + M_r + M_tw·n.
+  // Outputs: the force on j, a_i·(F_s × n) and a_j·(F_s × n), the twisting moment vector, dissipations.
   double fx[kSize], fy[kSize], fz[kSize];
   double tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
-  double friction[kSize], rollingLoss[kSize], twistingLoss[kSize];  // per pair, before they enter the sums
-  // Running sums over every batch since clearSums(), four lanes each: the stress moment Σ f ⊗ l (f_a·l_b,
-  // row-major a, b), the friction loss and the rolling plus twisting loss.
-  double momentSum[9][4], frictionSum[4], rollingSum[4];
-
-  void clearSums() {
-    for (auto& row : momentSum)
-      for (double& x : row) x = 0;
-    for (int l = 0; l < 4; ++l) frictionSum[l] = rollingSum[l] = 0;
-  }
-  /// A sum's four lanes added in a fixed order.
-  static double total(const double lanes[4]) { return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]); }
+  double twx[kSize], twy[kSize], twz[kSize];
+  double friction[kSize], rollingLoss[kSize], twistingLoss[kSize];
+  double moment[9][kSize];  // f_a·l_b, the pair's term of the stress moment Σ f ⊗ l (row-major a, b)
 
   template <bool Rolling, bool Twisting>
   void evaluate(int n, const CundallStrackConstants& law, double dt, const Mat3& gradient);
@@ -77,11 +60,10 @@ __attribute__((always_inline)) inline void rotateIntoPlane(double& x, double& y,
   z = keep ? z : (rescale ? pz * scale : pz);
 }
 
-// slipVector, lane by lane: caps the trial (tx, ty, tz) = stored − stiffness·step and returns the loss,
-// with 1/(2·stiffness) given.
+// slipVector, lane by lane: caps the trial (tx, ty, tz) = stored − stiffness·step and returns the loss.
 __attribute__((always_inline)) inline double slipVector(double& tx, double& ty, double& tz, double sx, double sy,
                                                         double sz, double ux, double uy, double uz, double cap,
-                                                        double halfCompliance) {
+                                                        double stiffness) {
   const double t2 = tx * tx + ty * ty + tz * tz;
   const bool slips = !(t2 <= cap * cap);
   const double factor = cap / std::sqrt(t2);
@@ -90,7 +72,7 @@ __attribute__((always_inline)) inline double slipVector(double& tx, double& ty, 
   tz = slips ? tz * factor : tz;
   const double work = (sx + tx) * ux + (sy + ty) * uy + (sz + tz) * uz;
   const double stored2 = sx * sx + sy * sy + sz * sz;
-  return slips ? -0.5 * work - (cap * cap - stored2) * halfCompliance : 0.0;
+  return slips ? -0.5 * work - (cap * cap - stored2) / (2 * stiffness) : 0.0;
 }
 }  // namespace batch
 
@@ -112,8 +94,7 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     const double wix_ = w[3 * i], wiy_ = w[3 * i + 1], wiz_ = w[3 * i + 2];
     const double wjx_ = w[3 * j], wjy_ = w[3 * j + 1], wjz_ = w[3 * j + 2];
     const double dist = std::sqrt(d2[m]);
-    const double inverse = 1 / dist;
-    const double nx = bx[m] * inverse, ny = by[m] * inverse, nz = bz[m] * inverse;
+    const double nx = bx[m] / dist, ny = by[m] / dist, nz = bz[m] / dist;
     const double reach = ri_ + rj_;
     const double overlap = reach - dist;
     const double kn = sf * ki_ * kj_ / (ki_ + kj_);
@@ -133,30 +114,44 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
     const double kt = ups * kn;
 
-    // The rolling spring first, then the shear spring, so that little of either is live at once.
-    double halfComplianceT;  // 1/(2·k_t)
+    double stx = sx[m], sty = sy[m], stz = sz[m];
+    batch::rotateIntoPlane(stx, sty, stz, nx, ny, nz);
+    const double slx = vtx * dt, sly = vty * dt, slz = vtz * dt;
+    double fsx = stx - kt * slx, fsy = sty - kt * sly, fsz = stz - kt * slz;
+    friction[m] = batch::slipVector(fsx, fsy, fsz, stx, sty, stz, slx, sly, slz, fn * tanF, kt);
+    sx[m] = fsx;
+    sy[m] = fsy;
+    sz[m] = fsz;
+    fx[m] = fn * nx + fsx;
+    fy[m] = fn * ny + fsy;
+    fz[m] = fn * nz + fsz;
+    moment[0][m] = fx[m] * bx[m]; moment[1][m] = fx[m] * by[m]; moment[2][m] = fx[m] * bz[m];
+    moment[3][m] = fy[m] * bx[m]; moment[4][m] = fy[m] * by[m]; moment[5][m] = fy[m] * bz[m];
+    moment[6][m] = fz[m] * bx[m]; moment[7][m] = fz[m] * by[m]; moment[8][m] = fz[m] * bz[m];
+    // F_s × n = −n × F_s: the shear force's moment about each centre per unit arm.
+    const double qx = fsy * nz - fsz * ny, qy = fsz * nx - fsx * nz, qz = fsx * ny - fsy * nx;
+    tix[m] = ai * qx;
+    tiy[m] = ai * qy;
+    tiz[m] = ai * qz;
+    tjx[m] = aj * qx;
+    tjy[m] = aj * qy;
+    tjz[m] = aj * qz;
+
     if constexpr (Rolling || Twisting) {
       const double wrx = wjx_ - wix_, wry = wjy_ - wiy_, wrz = wjz_ - wiz_;
       const double rmin = rj_ < ri_ ? rj_ : ri_;  // std::min(ri, rj)
       const double capArm = fn * rmin;
       if constexpr (Rolling) {
         const double kr = alphaR * kt * ri_ * rj_;
-        // 1/(2·k_t) and 1/(2·k_r) from one division (a spring of zero stiffness never slides).
-        const double ktSafe = kt > 0 ? kt : 1.0, krSafe = kr > 0 ? kr : 1.0;
-        const double halves = 1 / (2 * ktSafe * krSafe);
-        halfComplianceT = krSafe * halves;
         double stx2 = mx[m], sty2 = my[m], stz2 = mz[m];
         batch::rotateIntoPlane(stx2, sty2, stz2, nx, ny, nz);
         const double wn = wrx * nx + wry * ny + wrz * nz;
         const double rox = (wrx - wn * nx) * dt, roy = (wry - wn * ny) * dt, roz = (wrz - wn * nz) * dt;
         double mrx = stx2 - kr * rox, mry = sty2 - kr * roy, mrz = stz2 - kr * roz;
-        rollingLoss[m] =
-            batch::slipVector(mrx, mry, mrz, stx2, sty2, stz2, rox, roy, roz, etaR * capArm, ktSafe * halves);
+        rollingLoss[m] = batch::slipVector(mrx, mry, mrz, stx2, sty2, stz2, rox, roy, roz, etaR * capArm, kr);
         mx[m] = mrx;
         my[m] = mry;
         mz[m] = mrz;
-      } else {
-        halfComplianceT = 1 / (2 * kt);
       }
       if constexpr (Twisting) {
         const double ktw = alphaTw * kt * ri_ * rj_;
@@ -168,66 +163,12 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
         t = slips ? std::copysign(cap, t) : t;
         twistingLoss[m] = slips ? -0.5 * (before + t) * twist - (cap * cap - before * before) / (2 * ktw) : 0.0;
         mt[m] = t;
+        twx[m] = t * nx;
+        twy[m] = t * ny;
+        twz[m] = t * nz;
       }
-    } else {
-      halfComplianceT = 1 / (2 * kt);
     }
-
-    double stx = sx[m], sty = sy[m], stz = sz[m];
-    batch::rotateIntoPlane(stx, sty, stz, nx, ny, nz);
-    const double slx = vtx * dt, sly = vty * dt, slz = vtz * dt;
-    double fsx = stx - kt * slx, fsy = sty - kt * sly, fsz = stz - kt * slz;
-    friction[m] = batch::slipVector(fsx, fsy, fsz, stx, sty, stz, slx, sly, slz, fn * tanF, halfComplianceT);
-    sx[m] = fsx;
-    sy[m] = fsy;
-    sz[m] = fsz;
-    fx[m] = fn * nx + fsx;
-    fy[m] = fn * ny + fsy;
-    fz[m] = fn * nz + fsz;
-    // F_s × n = −n × F_s: the shear force's moment about each centre per unit arm; then the rolling and
-    // twisting moments (on j, their opposites on i).
-    const double qx = fsy * nz - fsz * ny, qy = fsz * nx - fsx * nz, qz = fsx * ny - fsy * nx;
-    double tx = ai * qx, ty = ai * qy, tz = ai * qz, ux = aj * qx, uy = aj * qy, uz = aj * qz;
-    if constexpr (Rolling) {
-      tx -= mx[m]; ty -= my[m]; tz -= mz[m];
-      ux += mx[m]; uy += my[m]; uz += mz[m];
-    }
-    if constexpr (Twisting) {
-      const double twx = mt[m] * nx, twy = mt[m] * ny, twz = mt[m] * nz;
-      tx -= twx; ty -= twy; tz -= twz;
-      ux += twx; uy += twy; uz += twz;
-    }
-    tix[m] = tx;
-    tiy[m] = ty;
-    tiz[m] = tz;
-    tjx[m] = ux;
-    tjy[m] = uy;
-    tjz[m] = uz;
   }
-
-  // The sums, over whole groups of four: the tail of a batch is padded with zeros (x + 0 is x).
-  const int padded = (n + 3) & ~3;
-  for (int m = n; m < padded; ++m) {
-    fx[m] = fy[m] = fz[m] = bx[m] = by[m] = bz[m] = friction[m] = 0;
-    if constexpr (Rolling) rollingLoss[m] = 0;
-    if constexpr (Twisting) twistingLoss[m] = 0;
-  }
-  double ms[9][4], fs[4], rs[4];
-  for (int e = 0; e < 9; ++e)
-    for (int l = 0; l < 4; ++l) ms[e][l] = momentSum[e][l];
-  for (int l = 0; l < 4; ++l) fs[l] = frictionSum[l], rs[l] = rollingSum[l];
-  for (int m = 0; m < padded; m += 4)
-    for (int l = 0; l < 4; ++l) {
-      const double f[3] = {fx[m + l], fy[m + l], fz[m + l]}, b[3] = {bx[m + l], by[m + l], bz[m + l]};
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) ms[3 * a + c][l] += f[a] * b[c];
-      fs[l] += friction[m + l];
-      if constexpr (Rolling) rs[l] += rollingLoss[m + l];
-      if constexpr (Twisting) rs[l] += twistingLoss[m + l];
-    }
-  for (int e = 0; e < 9; ++e)
-    for (int l = 0; l < 4; ++l) momentSum[e][l] = ms[e][l];
-  for (int l = 0; l < 4; ++l) frictionSum[l] = fs[l], rollingSum[l] = rs[l];
 }
 
 }  // namespace sgf

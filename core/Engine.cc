@@ -607,12 +607,13 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   std::int32_t slotOf[kSize];
   std::int32_t cutOf[kSize];  // partitioned: the pair's cut slot, or −1 for a partner in this part
 
+  Mat3 moment = Mat3::Zero();
+  double friction = 0, rollingLoss = 0;
   std::size_t contacts = 0;
   std::size_t slot = 0;
   // The row whose sums are open, and its sums; rows close in order (force[i] += fi), touching or not.
   std::size_t open = lo;
   Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-  batch.clearSums();
 
   const auto flush = [&](int n) {
     evaluateBatch<Rolling, Twisting>(batch, n, law, dt, l);
@@ -634,13 +635,27 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         }
       }
       shear[c] = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
-      if constexpr (Rolling) rolling[c] = Vec3(batch.mx[m], batch.my[m], batch.mz[m]);
-      if constexpr (Twisting) twisting[c] = batch.mt[m];
+      friction += batch.friction[m];
       const Vec3 f(batch.fx[m], batch.fy[m], batch.fz[m]);
       fi -= f;
       *fj += f;
       ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);
       *tj += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
+      if constexpr (Rolling) {
+        const Vec3 mr(batch.mx[m], batch.my[m], batch.mz[m]);
+        rollingLoss += batch.rollingLoss[m];
+        rolling[c] = mr;
+        ti -= mr;
+        *tj += mr;
+      }
+      if constexpr (Twisting) {
+        const Vec3 mt(batch.twx[m], batch.twy[m], batch.twz[m]);
+        rollingLoss += batch.twistingLoss[m];
+        twisting[c] = batch.mt[m];
+        ti -= mt;
+        *tj += mt;
+      }
+      for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.moment[e][m];
     }
   };
 
@@ -681,8 +696,8 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       const Vec3 branch = x[j] + shifts[shift[c]] - xi;
       const double d2 = branch.squaredNorm();
       const double rj = r[j], reach = ri + rj;
-      const std::uint8_t touches = d2 < reach * reach;
-      if (active[c] > touches) {  // a contact opening (active is 0 or 1): rare, so predicted
+      const bool touches = d2 < reach * reach;
+      if (active[c] & static_cast<std::uint8_t>(!touches)) {  // a contact opening: rare, so predicted
         shear[c].setZero();
         if constexpr (Rolling) rolling[c].setZero();
         if constexpr (Twisting) twisting[c] = 0;
@@ -711,9 +726,9 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
     ti.setZero();
   }
 
-  for (int e = 0; e < 9; ++e) sums.moment(e / 3, e % 3) = ContactBatch::total(batch.momentSum[e]);
-  sums.friction = ContactBatch::total(batch.frictionSum);
-  sums.rolling = ContactBatch::total(batch.rollingSum);
+  sums.moment = moment;
+  sums.friction = friction;
+  sums.rolling = rollingLoss;
   sums.contacts = contacts;
 }
 
