@@ -1,5 +1,10 @@
 # mc: the farm and the sgf-mc command line.
-configure_file(BuildInfo.h.in ${CMAKE_CURRENT_BINARY_DIR}/BuildInfo.h @ONLY)
+add_custom_target(sgf_build_info ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+          -DVERSION=${PROJECT_VERSION} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/BuildInfo.h.in
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/BuildInfo.h -P ${CMAKE_SOURCE_DIR}/cmake/WriteBuildInfo.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/BuildInfo.h
+  COMMENT "git revision into BuildInfo.h")
 
 add_library(sgf_mc STATIC
   BuildInfo.cc
@@ -9,6 +14,7 @@ add_library(sgf_mc STATIC
   verb_run.cc
 )
 target_include_directories(sgf_mc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(sgf_mc sgf_build_info)
 target_link_libraries(sgf_mc PUBLIC sgf_io sgf_analysis sgf_core MPI::MPI_CXX CLI11::CLI11
                       nlohmann_json::nlohmann_json fmt::fmt PRIVATE sgf_hdf5 METIS::METIS spdlog::spdlog)
 
