@@ -496,13 +496,25 @@ void Engine::computeForces(double dtIncrement) {
   else computeForcesWith<false, false>(dtIncrement);
 }
 
+// Above about 20,000 particles the arrays outgrow the 1 MB L2 cache, and a step streams ~70 MB at
+// 125,000, so a partner's position, force, torque, velocities and spring were last touched a whole step
+// earlier and come from memory: at 125,000 particles the loads of x_j, F_j and T_j took a third of
+// the pair loop (perf). Such scenes ask for them early: x_j, r_j and the histories of the candidate
+// kAhead places on, the partner's force, torque, velocities and spring when its candidate is scanned
+// (up to a batch before the law and the flush use them). Prefetches change no value; a small
+// unpartitioned scene keeps the loop without them, where they only cost instructions (a partitioned
+// scene, 20,000 particles or more at the default 10,000 per part, always prefetches).
+constexpr std::size_t kPrefetchParticles = 20000;
+constexpr std::int32_t kPrefetchAhead = 16;
+
 template <bool Rolling, bool Twisting>
 void Engine::computeForcesWith(double dt) {
   PartSums total;
   if (partStart_.empty()) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
     std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
-    pairLoop<Rolling, Twisting, false>(0, p_.size(), dt, total, nullptr, nullptr);
+    if (p_.size() >= kPrefetchParticles) pairLoop<Rolling, Twisting, false, true>(0, p_.size(), dt, total, nullptr, nullptr);
+    else pairLoop<Rolling, Twisting, false, false>(0, p_.size(), dt, total, nullptr, nullptr);
   } else {
     // Owner computes: a part's rows add to its own particles directly and leave the forces on partners
     // in later parts in their cut slots; the second pass adds those slots, in slot order, once every
@@ -513,7 +525,7 @@ void Engine::computeForcesWith(double dt) {
           const std::size_t lo = partBegin(q), hi = partEnd(q);
           std::fill(p_.force.begin() + lo, p_.force.begin() + hi, Vec3::Zero());
           std::fill(p_.torque.begin() + lo, p_.torque.begin() + hi, Vec3::Zero());
-          pairLoop<Rolling, Twisting, true>(lo, hi, dt, partSums_[q], cutForce_.data() + partCutStart_[q],
+          pairLoop<Rolling, Twisting, true, true>(lo, hi, dt, partSums_[q], cutForce_.data() + partCutStart_[q],
                                             cutTorque_.data() + partCutStart_[q]);
         },
         [&](std::size_t q) { gatherCutContacts(q); });
@@ -582,7 +594,7 @@ void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, do
 // a branch predictor could learn, so the append is branch-free) and gather their inputs; evaluate the
 // law over the batch (ContactBatch.h); add the results to the particles in candidate order. The sums
 // run in exactly the order of a one-pair loop, so the trajectory is bit-identical to it.
-template <bool Rolling, bool Twisting, bool Partitioned>
+template <bool Rolling, bool Twisting, bool Partitioned, bool Prefetch>
 void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
   const CundallStrackConstants law(law_);
   const auto& shifts = cell_.shifts();
@@ -678,12 +690,27 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   // Each candidate is written to the next batch slot and the slot is kept only if the pair touches:
   // about half touch, in no pattern a branch predictor learns, so the append has no branch on it.
   int n = 0;
+  [[maybe_unused]] const std::int32_t lastCandidate = rowStart[hi];
   for (std::size_t i = lo; i < hi; ++i) {
     const Vec3 xi = x[i];
     const double ri = r[i];
     const std::int32_t end = rowStart[i + 1];
     for (std::int32_t c = rowStart[i]; c < end; ++c) {
       const std::int32_t j = partner[c];
+      if constexpr (Prefetch) {
+        if (c + kPrefetchAhead < lastCandidate) {
+          const std::int32_t ahead = partner[c + kPrefetchAhead];
+          __builtin_prefetch(x + ahead);
+          __builtin_prefetch(r + ahead);
+          __builtin_prefetch(shear + c + kPrefetchAhead, 1);
+          if constexpr (Rolling) __builtin_prefetch(rolling + c + kPrefetchAhead, 1);
+        }
+        __builtin_prefetch(force + j, 1);
+        __builtin_prefetch(torque + j, 1);
+        __builtin_prefetch(v + j);
+        __builtin_prefetch(w + j);
+        __builtin_prefetch(k + j);
+      }
       if constexpr (Partitioned) {
         cutOf[n] = -1;
         if (static_cast<std::size_t>(j) >= hi) {

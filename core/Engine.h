@@ -143,7 +143,7 @@ private:
     double friction = 0, rolling = 0, kinetic = 0, damped = 0, maxDisp2 = 0;
     std::size_t contacts = 0;
   };
-  template <bool Rolling, bool Twisting, bool Partitioned>
+  template <bool Rolling, bool Twisting, bool Partitioned, bool Prefetch>
   void pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque);
   void gatherCutContacts(std::size_t part);
   void advanceVelocities(std::size_t lo, std::size_t hi, double dt, PartSums& sums);
