@@ -183,13 +183,13 @@ std::size_t Engine::indexOf(std::uint64_t id) const {
   throw Error(ErrorKind::Runtime, "no particle with id " + std::to_string(id));
 }
 
-// Neighbours in space become neighbours in memory (Morton order of the reduced coordinates), so the
-// pair loop's reads of partner j mostly hit cache lines already loaded for earlier pairs: measured 1.7×
-// on 30,000 particles (tests/bench/README.md).
+// Neighbours in space become neighbours in memory (Morton order of the reduced coordinates, slabs in a
+// large scene: localityKey), so the pair loop's reads of partner j mostly hit cache lines already loaded
+// for earlier pairs: measured 1.7× on 30,000 particles (tests/bench/README.md).
 void Engine::sortForLocality() {
   const std::size_t n = p_.size();
   std::vector<std::pair<std::uint32_t, std::size_t>> keys(n);
-  for (std::size_t i = 0; i < n; ++i) keys[i] = {mortonKey(p_.s[i]), i};
+  for (std::size_t i = 0; i < n; ++i) keys[i] = {localityKey(p_.s[i], n), i};
   std::sort(keys.begin(), keys.end());
   std::vector<std::size_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = keys[k].second;
@@ -223,7 +223,7 @@ int Engine::wantedParts() const {
   return parts >= 2 ? static_cast<int>(std::min<std::int64_t>(parts, 1 << 20)) : 1;
 }
 
-// METIS parts of the candidate graph, then particles renumbered part by part (Morton order inside),
+// METIS parts of the candidate graph, then particles renumbered part by part (locality order inside),
 // so that a part is one index range and a thread's particles are contiguous in memory.
 void Engine::partition(int parts) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -504,7 +504,7 @@ void Engine::computeForces(double dtIncrement) {
 // (up to a batch before the law and the flush use them). Prefetches change no value; a small
 // unpartitioned scene keeps the loop without them, where they only cost instructions (a partitioned
 // scene, 20,000 particles or more at the default 10,000 per part, always prefetches).
-constexpr std::size_t kPrefetchParticles = 20000;
+constexpr std::size_t kPrefetchParticles = kLargeSceneParticles;
 constexpr std::int32_t kPrefetchAhead = 16;
 
 template <bool Rolling, bool Twisting>

@@ -28,7 +28,7 @@ struct EngineSettings {
   double timeStepFactor = 0.5;  // c in Δt = c·min_i r_i·sqrt(2·r_i·ρ/k_i) / rotationalTimeStepDivisor(law)
   double fixedTimeStep = 0;     // [s]; > 0 replaces the critical-step estimate
   double skinFactor = 0.3;      // Verlet skin as a fraction of the mean radius
-  bool renumber = true;         // Morton order of the particles at the first list build (memory locality)
+  bool renumber = true;         // locality order (Morton; slabs in a large scene) at the first list build
   // Large scenes (core/README.md §3): a scene of at least 2·particlesPerPart particles is cut into
   // N / particlesPerPart METIS parts, which threads share out. The parts fix the order in which forces
   // are summed, so results depend on the scene and these settings, never on `threads`.
@@ -79,8 +79,8 @@ public:
 
   /// Builds the neighbour list and evaluates the forces of the current configuration, if not done yet
   /// (step() does it by itself; call it to read forces or stress before the first step).
-  /// The first build after particles were added sorts them along a space-filling curve for memory
-  /// locality: indices change there, ids never do (use indexOf).
+  /// The first build after particles were added sorts them for memory locality (localityKey in
+  /// Partition.h): indices change there, ids never do (use indexOf).
   void prepare();
   /// Index of the particle with this id (a linear search: not for loops over particles).
   std::size_t indexOf(std::uint64_t id) const;

@@ -42,6 +42,17 @@ std::uint32_t mortonKey(const Vec3& s) {
   return spreadBits(c[0]) | (spreadBits(c[1]) << 1) | (spreadBits(c[2]) << 2);
 }
 
+std::uint32_t localityKey(const Vec3& s, std::size_t n) {
+  if (n < kLargeSceneParticles) return mortonKey(s);
+  const auto m = static_cast<std::uint32_t>(std::floor(std::cbrt(static_cast<double>(n))));
+  std::uint32_t c[3];
+  for (int k = 0; k < 3; ++k) {
+    const double u = s[k] - std::floor(s[k]);
+    c[k] = std::min<std::uint32_t>(m - 1, static_cast<std::uint32_t>(u * m));
+  }
+  return (c[2] * m + c[1]) * m + c[0];
+}
+
 std::vector<std::int32_t> partitionCandidateGraph(const ContactList& list, std::size_t n, int parts) {
   if (parts < 1) badInput("partition: the number of parts must be at least 1");
   if (n == 0) return {};
@@ -101,7 +112,7 @@ std::vector<std::size_t> partitionOrder(const std::vector<std::int32_t>& part, c
   partStart.assign(static_cast<std::size_t>(parts) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (part[i] < 0 || part[i] >= parts) badInput("partition: part index out of range");
-    keys[i] = {(static_cast<std::uint64_t>(part[i]) << 32) | mortonKey(p.s[i]), i};
+    keys[i] = {(static_cast<std::uint64_t>(part[i]) << 32) | localityKey(p.s[i], n), i};
     ++partStart[static_cast<std::size_t>(part[i]) + 1];
   }
   std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());

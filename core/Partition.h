@@ -18,13 +18,25 @@ namespace sgf {
 /// graph METIS leaves a part empty in, give empty parts; one part needs no METIS.
 std::vector<std::int32_t> partitionCandidateGraph(const ContactList& list, std::size_t particles, int parts);
 
-/// The order (new index k holds old index order[k]) that groups particles by part, in Morton order of
-/// their reduced coordinates within a part; `partStart` (size parts + 1) receives the index ranges.
+/// The order (new index k holds old index order[k]) that groups particles by part, in the order of
+/// localityKey within a part; `partStart` (size parts + 1) receives the index ranges.
 std::vector<std::size_t> partitionOrder(const std::vector<std::int32_t>& part, const Particles& p, int parts,
                                         std::vector<std::int32_t>& partStart);
 
 /// The Morton key (10 bits per axis) of a reduced position, wrapped into [0, 1)³.
 std::uint32_t mortonKey(const Vec3& s);
+
+/// Scenes of at least this many particles outgrow the 1 MB L2 cache (about 300 bytes of particle data
+/// and candidates each): they are ordered in slabs instead of along the Morton curve, and the pair
+/// loop prefetches partners' data (core/Engine.cc).
+constexpr std::size_t kLargeSceneParticles = 20000;
+
+/// The key that orders the particles of a scene of n particles for memory locality: below
+/// kLargeSceneParticles the Morton key; from there on the slab key, the cell of a grid of about one
+/// particle per cell (m = ⌊n^(1/3)⌋ cells per axis) numbered x fastest, then y, then z. In slab order
+/// every partner of a particle lies within about m² indices of it (one layer), so the pair loop's
+/// working set is two layers; along the Morton curve some neighbours are half the scene away.
+std::uint32_t localityKey(const Vec3& s, std::size_t n);
 
 /// Renumbers the candidate list for the particle order `order` (as Particles::permute): rows stay
 /// sorted, a pair whose ends swap rank is flipped (partner and row exchanged, shift negated, the

@@ -248,7 +248,7 @@ Action addBenchVerb(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   dem->add_option("--parts", o->parts, "partition into exactly this many parts (0: from --particles-per-part)")
       ->capture_default_str()->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 20));
-  dem->add_flag("!--no-renumber", o->renumber, "keep the particles in creation order (no Morton sort)");
+  dem->add_flag("!--no-renumber", o->renumber, "keep the particles in creation order (no locality sort: Morton order, slabs from 20,000 particles)");
   dem->add_flag("--shuffle", o->shuffle, "create the particles in a random order (with --no-renumber: no locality)");
   dem->add_flag("--json", o->json, "print the result as JSON");
   return [o] { return runDemBench(*o); };

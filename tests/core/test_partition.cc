@@ -271,5 +271,73 @@ TEST(Partition, OrderGroupsPartsAndPermutingTheListRoundTrips) {
   EXPECT_EQ(list.twistingMoment, original.twistingMoment);
 }
 
+TEST(Partition, LocalityKeyIsMortonInASmallSceneAndSlabsInALargeOne) {
+  const std::size_t small = kLargeSceneParticles - 1;
+  for (const Vec3& s : {Vec3(0.1, 0.7, 0.3), Vec3(0.99, 0.01, 0.5), Vec3(1.25, -0.5, 0.75)})
+    EXPECT_EQ(localityKey(s, small), mortonKey(s));
+
+  // 27,010 particles: m = 30 cells per axis, numbered x fastest, then y, then z (wrapped into the cell).
+  const std::size_t n = 27010;
+  const std::uint32_t m = 30;
+  const auto at = [m](int a, int b, int c) { return Vec3((a + 0.5) / m, (b + 0.5) / m, (c + 0.5) / m); };
+  EXPECT_EQ(localityKey(at(0, 0, 0), n), 0u);
+  EXPECT_EQ(localityKey(at(29, 29, 29), n), m * m * m - 1);
+  EXPECT_EQ(localityKey(at(4, 7, 11), n), (11 * m + 7) * m + 4);
+  EXPECT_EQ(localityKey(at(4, 7, 11) + Vec3(1, -2, 1), n), (11 * m + 7) * m + 4);
+  // Every lattice neighbour (x and y periodic) lies within one layer of indices; away from the z faces
+  // that is the whole locality promise (the Morton curve puts some neighbours half the scene apart).
+  std::uint32_t farthest = 0, mortonFarthest = 0;
+  for (int c = 0; c + 1 < static_cast<int>(m); ++c)
+    for (int b = 0; b < static_cast<int>(m); ++b)
+      for (int a = 0; a < static_cast<int>(m); ++a) {
+        const std::uint32_t k = localityKey(at(a, b, c), n);
+        for (const Vec3& q : {at((a + 1) % m, b, c), at(a, (b + 1) % m, c), at(a, b, c + 1)}) {
+          const std::uint32_t l = localityKey(q, n);
+          farthest = std::max(farthest, k > l ? k - l : l - k);
+          const std::uint32_t mk = mortonKey(at(a, b, c)), ml = mortonKey(q);
+          mortonFarthest = std::max(mortonFarthest, mk > ml ? mk - ml : ml - mk);
+        }
+      }
+  EXPECT_EQ(farthest, m * m);
+  EXPECT_GT(mortonFarthest, 100 * m * m);
+}
+
+TEST(Partition, ALargeSceneIsNumberedInSlabsAtItsFirstListBuildAndWithinEachPart) {
+  // 21,000 spheres on a jittered 28³ lattice (the rest of it empty), created in a shuffled order.
+  const int m = 28;
+  const std::size_t n = 21000;
+  const double spacing = 3e-4, radius = 1e-4;
+  EngineSettings one = test::settings();
+  one.particlesPerPart = 0;
+  Engine e(PeriodicCell::cube(m * spacing), one, test::law());
+  std::vector<int> cells(m * m * m);
+  std::iota(cells.begin(), cells.end(), 0);
+  RandomStream rng(3);
+  for (std::size_t k = cells.size(); k > 1; --k)
+    std::swap(cells[k - 1], cells[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k)) % k]);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int q = cells[i];
+    const Vec3 x((q % m + 0.5 + 0.2 * (rng.uniform() - 0.5)) * spacing,
+                 ((q / m) % m + 0.5 + 0.2 * (rng.uniform() - 0.5)) * spacing,
+                 (q / (m * m) + 0.5 + 0.2 * (rng.uniform() - 0.5)) * spacing);
+    e.addParticle(x, radius, static_cast<std::uint64_t>(q));
+  }
+  e.prepare();
+  const Particles& p = e.particles();
+  ASSERT_EQ(p.size(), n);
+  for (std::size_t i = 1; i < n; ++i)
+    ASSERT_LE(localityKey(p.s[i - 1], n), localityKey(p.s[i], n)) << "index " << i;
+
+  // Two parts, every other particle in each: slab order inside each part.
+  std::vector<std::int32_t> part(n), start;
+  for (std::size_t i = 0; i < n; ++i) part[i] = static_cast<std::int32_t>(i % 2);
+  const std::vector<std::size_t> order = partitionOrder(part, p, 2, start);
+  ASSERT_EQ(start, (std::vector<std::int32_t>{0, static_cast<std::int32_t>(n / 2), static_cast<std::int32_t>(n)}));
+  for (std::size_t k = 1; k < n; ++k) {
+    if (k == n / 2) continue;
+    ASSERT_LE(localityKey(p.s[order[k - 1]], n), localityKey(p.s[order[k]], n)) << "position " << k;
+  }
+}
+
 }  // namespace
 }  // namespace sgf
