@@ -13,6 +13,19 @@
 
 namespace sgf {
 
+double particleStepsPerCoreSecondAt(double particles) {
+  // (N, rate ÷ the rate at 3000) from tests/bench/README.md, "Large scenes".
+  static constexpr double kTable[][2] = {{8000, 1.0}, {27000, 0.80}, {64000, 0.74}, {100000, 0.71}, {125000, 0.65}};
+  constexpr std::size_t kRows = sizeof kTable / sizeof kTable[0];
+  if (!(particles > kTable[0][0])) return kParticleStepsPerCoreSecond;
+  for (std::size_t k = 1; k < kRows; ++k)
+    if (particles <= kTable[k][0]) {
+      const double t = std::log(particles / kTable[k - 1][0]) / std::log(kTable[k][0] / kTable[k - 1][0]);
+      return kParticleStepsPerCoreSecond * (kTable[k - 1][1] + t * (kTable[k][1] - kTable[k - 1][1]));
+    }
+  return kParticleStepsPerCoreSecond * kTable[kRows - 1][1];
+}
+
 namespace {
 
 // Mean grain volume of the target PSD. Each sieve interval is represented by its geometric-mean
@@ -142,8 +155,9 @@ CostEstimate estimate(const CampaignSpec& spec, bool eachPoint) {
   plan.particleStepsTypical =
       static_cast<double>(plan.samples) * plan.particles * typicalSteps + plan.consolidationParticleSteps;
   plan.particleStepsUpper = perCycle * plan.maxCycles + plan.consolidationParticleSteps;
-  plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
-  plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
+  const double rate = particleStepsPerCoreSecondAt(plan.particles);
+  plan.coreSecondsTypical = plan.particleStepsTypical / rate;
+  plan.coreSecondsUpper = plan.particleStepsUpper / rate;
 
   // The engine's own rule (EngineSettings::particlesPerPart) on the planned count.
   const std::int64_t ppp = spec.numerics.particlesPerPart;
@@ -156,15 +170,16 @@ CostEstimate estimate(const CampaignSpec& spec, bool eachPoint) {
   if (eachPoint && spec.type == CampaignType::Convergence) {
     const double seeds = static_cast<double>(spec.seedsPerPoint());
     plan.particleStepsTypical = plan.particleStepsUpper = plan.consolidationParticleSteps = 0;
+    plan.coreSecondsTypical = plan.coreSecondsUpper = 0;
     for (const std::vector<double>& point : spec.convergence.points) {
       const CostEstimate p = estimate(withPoint(spec, point), false);
       const double perSample = seeds / static_cast<double>(p.samples);
       plan.particleStepsTypical += p.particleStepsTypical * perSample;
       plan.particleStepsUpper += p.particleStepsUpper * perSample;
       plan.consolidationParticleSteps += p.consolidationParticleSteps * perSample;
+      plan.coreSecondsTypical += p.coreSecondsTypical * perSample;  // each rung at its own size's rate
+      plan.coreSecondsUpper += p.coreSecondsUpper * perSample;
     }
-    plan.coreSecondsTypical = plan.particleStepsTypical / kParticleStepsPerCoreSecond;
-    plan.coreSecondsUpper = plan.particleStepsUpper / kParticleStepsPerCoreSecond;
   }
 
   const double cov0 = spec.sample.cov.front().seedKey();
@@ -376,7 +391,7 @@ std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreS
     << " particle-steps, about " << duration(plan.coreSecondsUpper) << " on one core";
   if (ranks > 1) o << ", " << duration(plan.coreSecondsUpper / ranks) << " on " << ranks << " ranks";
   o << "\n";
-  o << "                 (at " << num(kParticleStepsPerCoreSecond) << " particle-steps/s per core, measured; "
+  o << "                 (at " << num(particleStepsPerCoreSecondAt(plan.particles)) << " particle-steps/s per core at this size, measured; "
     << "consolidation included, " << count(plan.consolidationSteps) << " steps per sample)\n";
   return o.str();
 }
@@ -503,7 +518,7 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
                {"max_cycles", plan.maxCycles},
                {"particle_steps_typical", plan.particleStepsTypical},
                {"particle_steps_upper", plan.particleStepsUpper},
-               {"particle_steps_per_core_second", kParticleStepsPerCoreSecond},
+               {"particle_steps_per_core_second", particleStepsPerCoreSecondAt(plan.particles)},
                {"core_seconds_typical", plan.coreSecondsTypical},
                {"core_seconds_upper", plan.coreSecondsUpper},
                {"consolidation_included", true},

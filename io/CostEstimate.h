@@ -24,6 +24,11 @@ namespace sgf {
 // Per CPU-second, consolidation and I/O included: 8.17e6 measured over the paper's whole sweep, 510 tests
 // on 2 ranks (jobs/examples/paper-report/); a 6-sample fraction of it had given 8.5e6.
 inline constexpr double kParticleStepsPerCoreSecond = 8.2e6;
+/// The rate at N particles per sample: kParticleStepsPerCoreSecond up to 8000 particles, where a
+/// sample's arrays stay in the L2 cache, then the bench's rate against its own at 3000 (one core,
+/// the default parts; tests/bench/README.md, "Large scenes"): 0.80 at 27,000, 0.74 at 64,000, 0.71 at
+/// 100,000 and 0.65 at 125,000, log-linear in between and held beyond.
+double particleStepsPerCoreSecondAt(double particles);
 /// Typical cycles of a test at single-amplitude axial strain `csa` (0.002 = 0.2 %), before the cycle cap.
 inline double typicalCyclesAt(double csa) { return 1 + 6 * std::pow(0.002 / csa, 1.1); }
 inline constexpr double kConsolidationSteps = 7e4;  // per sample at c = 0.5: 51,000–80,000 measured at 3000 and 8000 particles

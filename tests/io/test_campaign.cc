@@ -552,6 +552,32 @@ TEST(CampaignTypes, AParticleLadderCostsItsRungs) {
   EXPECT_NEAR(l.consolidationParticleSteps, a.consolidationParticleSteps + b.consolidationParticleSteps,
               1e-9 * l.consolidationParticleSteps);
   EXPECT_LT(l.particleStepsTypical, 0.7 * 2 * b.particleStepsTypical);  // not both rungs at 3000
+  EXPECT_NEAR(l.coreSecondsTypical, a.coreSecondsTypical + b.coreSecondsTypical, 1e-9 * l.coreSecondsTypical);
+}
+
+// Large samples run slower per particle (their arrays leave the L2 cache): the rate follows the bench's
+// table from 8000 particles on, and a rung of 100,000 costs its own size's rate.
+TEST(CostEstimate, LargeSamplesCostTheirOwnSizesRate) {
+  EXPECT_EQ(particleStepsPerCoreSecondAt(1000), kParticleStepsPerCoreSecond);
+  EXPECT_EQ(particleStepsPerCoreSecondAt(8000), kParticleStepsPerCoreSecond);
+  EXPECT_NEAR(particleStepsPerCoreSecondAt(27000), 0.80 * kParticleStepsPerCoreSecond, 1e-9 * kParticleStepsPerCoreSecond);
+  EXPECT_NEAR(particleStepsPerCoreSecondAt(100000), 0.71 * kParticleStepsPerCoreSecond, 1e-9 * kParticleStepsPerCoreSecond);
+  EXPECT_NEAR(particleStepsPerCoreSecondAt(1e6), 0.65 * kParticleStepsPerCoreSecond, 1e-9 * kParticleStepsPerCoreSecond);
+  double last = kParticleStepsPerCoreSecond;
+  for (double n = 8000; n < 2e5; n *= 1.1) {
+    const double rate = particleStepsPerCoreSecondAt(n);
+    EXPECT_LE(rate, last) << n;
+    EXPECT_GE(rate, 0.65 * kParticleStepsPerCoreSecond) << n;
+    last = rate;
+  }
+  // Between rows, log-linear: half-way in log N between 27,000 and 64,000 is half-way in rate.
+  EXPECT_NEAR(particleStepsPerCoreSecondAt(std::sqrt(27000.0 * 64000.0)), 0.77 * kParticleStepsPerCoreSecond,
+              1e-9 * kParticleStepsPerCoreSecond);
+
+  TempDir dir;
+  const CostEstimate big = estimateCost(load(dir, "schema: 1\nsample: {cov: [0], realizations: 2, particles: 100000}\n"));
+  EXPECT_NEAR(big.coreSecondsTypical, big.particleStepsTypical / (0.71 * kParticleStepsPerCoreSecond),
+              1e-9 * big.coreSecondsTypical);
 }
 
 TEST(Campaign, ReferenceExampleIsValid) {
