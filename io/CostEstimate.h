@@ -3,8 +3,8 @@
 // and tests, how their seeds are made, and what they cost. The farm's task list (mc/TaskList) is built
 // from the same spec.
 //
-// The cost is an estimate, checked against the paper's whole sweep as run (jobs/examples/paper-report/:
-// particle-steps within 2 %, CPU time within 5 %): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
+// The cost is an estimate, checked against the paper's sweep as run (jobs/examples/paper-report/ and
+// paper-idle-report/: particle-steps within 3 %, CPU time within 5 % on idle cores): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
 // 0.1 % of the drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps
 // N × (Σ over CSAs of steps per cycle × typical cycles + the consolidation's steps), at a measured rate
 // per core. The typical cycles of a test at CSA c are 1 + 6·(0.2 %/c)^1.1: the calibrated law
@@ -21,9 +21,11 @@
 
 namespace sgf {
 
-// Per CPU-second, consolidation and I/O included: 8.17e6 measured over the paper's whole sweep, 510 tests
-// on 2 ranks (jobs/examples/paper-report/); a 6-sample fraction of it had given 8.5e6.
-inline constexpr double kParticleStepsPerCoreSecond = 8.2e6;
+// Per CPU-second of a dedicated core, consolidation and I/O included: 1.02e7 measured over a 40-sample
+// fraction of the paper's sweep on 2 idle cores (jobs/examples/paper-idle-report/: its 120 tests the
+// whole sweep's to every digit). A machine shared with other work gives less: 8.17e6 over the whole
+// sweep run beside builds (jobs/examples/paper-report/).
+inline constexpr double kParticleStepsPerCoreSecond = 1.0e7;
 /// The rate at N particles per sample: kParticleStepsPerCoreSecond up to 8000 particles, where a
 /// sample's arrays stay in the L2 cache, then the bench's rate against its own at 3000 (one core,
 /// the default parts; tests/bench/README.md, "Large scenes"): 0.80 at 27,000, 0.74 at 64,000, 0.71 at

@@ -6,9 +6,11 @@
 #   sgf-mc analyze paper.h5                           (tables, fatigue curves, histograms, ensembles)
 # Cost (`sgf-mc check`): each CSA time-scaled to I = 1e-3 (the default; within 2.1 % of the paper's time
 # scale on N_U, jobs/examples/convergence-report/), the test at c = 0.7, 8.2 cycles per test on average
-# and 70,000 consolidation steps per sample: 8.4e10 particle-steps, about 2.8 h on one core. Measured,
+# and 70,000 consolidation steps per sample: 8.4e10 particle-steps, about 2.3 h on one core. Measured,
 # the whole sweep (jobs/examples/paper-report/): 8.28e10 particle-steps, 2.81 CPU-hours, 1 h 43 min wall
-# with `mpirun -n 2` on a shared 2-core machine (about 1.4 h on 2 idle cores). `frequency_Hz: 0.0083`
+# with `mpirun -n 2` on a 2-core machine shared with builds; a 40-sample fraction on 2 idle cores
+# (jobs/examples/paper-idle-report/) ran at 1.02e7 particle-steps per CPU-second, which puts the whole
+# sweep at about 1 h 9 min there (extrapolated). `frequency_Hz: 0.0083`
 # instead gives the paper's own time scale at about 3x the cost.
 # jobs/examples/paper-small.yaml: the same shape in minutes.
 schema: 1
