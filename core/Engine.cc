@@ -496,15 +496,14 @@ void Engine::computeForces(double dtIncrement) {
   else computeForcesWith<false, false>(dtIncrement);
 }
 
-// Above about 20,000 particles the arrays outgrow the 1 MB L2 cache, and a step streams ~70 MB at
-// 125,000, so a partner's position, force, torque, velocities and spring were last touched a whole step
-// earlier and come from memory: at 125,000 particles the loads of x_j, F_j and T_j took a third of
+// From kLargeSceneParticles (20,000, Partition.h) on the arrays outgrow the 1 MB L2 cache, and a step
+// streams ~70 MB at 125,000, so a partner's position, force, torque, velocities and spring were last
+// touched a whole step earlier and come from memory: at 125,000 particles the loads of x_j, F_j and T_j took a third of
 // the pair loop (perf). Such scenes ask for them early: x_j, r_j and the histories of the candidate
 // kAhead places on, the partner's force, torque, velocities and spring when its candidate is scanned
 // (up to a batch before the law and the flush use them). Prefetches change no value; a small
 // unpartitioned scene keeps the loop without them, where they only cost instructions (a partitioned
 // scene, 20,000 particles or more at the default 10,000 per part, always prefetches).
-constexpr std::size_t kPrefetchParticles = kLargeSceneParticles;
 constexpr std::int32_t kPrefetchAhead = 16;
 
 template <bool Rolling, bool Twisting>
@@ -513,7 +512,7 @@ void Engine::computeForcesWith(double dt) {
   if (partStart_.empty()) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
     std::fill(p_.torque.begin(), p_.torque.end(), Vec3::Zero());
-    if (p_.size() >= kPrefetchParticles) pairLoop<Rolling, Twisting, false, true>(0, p_.size(), dt, total, nullptr, nullptr);
+    if (p_.size() >= kLargeSceneParticles) pairLoop<Rolling, Twisting, false, true>(0, p_.size(), dt, total, nullptr, nullptr);
     else pairLoop<Rolling, Twisting, false, false>(0, p_.size(), dt, total, nullptr, nullptr);
   } else {
     // Owner computes: a part's rows add to its own particles directly and leave the forces on partners
