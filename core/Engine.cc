@@ -498,8 +498,8 @@ void Engine::computeForces(double dtIncrement) {
 
 // From kLargeSceneParticles (20,000, Partition.h) on the arrays outgrow the 1 MB L2 cache, and a step
 // streams ~70 MB at 125,000, so a partner's position, force, torque, velocities and spring were last
-// touched a whole step earlier and come from memory: at 125,000 particles the loads of x_j, F_j and T_j took a third of
-// the pair loop (perf). Such scenes ask for them early: x_j, r_j and the histories of the candidate
+// touched a whole step earlier and come from memory: at 125,000 particles the loads of x_j, F_j and
+// T_j took a third of the pair loop (perf). Such scenes ask for them early: x_j, r_j and the histories of the candidate
 // kAhead places on, the partner's force, torque, velocities and spring when its candidate is scanned
 // (up to a batch before the law and the flush use them). Prefetches change no value; a small
 // unpartitioned scene keeps the loop without them, where they only cost instructions (a partitioned
