@@ -566,13 +566,12 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
     t.csa = {0.001, 0.002, 0.004};
   }
   t.frequency = m.number("frequency_Hz", 0.0083, Range::positive(1e6, "Hz"));
-  // The default loading (chosen by the full-size error study, jobs/examples/convergence-report/): each
-  // CSA time-scaled on its own to I = 1e-3, within 2.2 % of the paper's time scale on N_U, CSR and θ
-  // at a quarter of its cost. A campaign that names its frequency and no scaling runs at that
-  // frequency, as written.
+  // The default loading (chosen by the full-size error studies, defaultTargetInertialNumber): each CSA
+  // time-scaled on its own to the inertial number its amplitude tolerates. A campaign that names its
+  // frequency and no scaling runs at that frequency, as written.
   const int scalingDefault = m.has("frequency_Hz") ? 0 : 1;
   t.timeScaling = static_cast<TimeScaling>(m.choice("time_scaling", scalingDefault, {"none", "frequency", "density"}));
-  t.targetInertialNumber = m.number("target_inertial_number", 1e-3, Range::positive(1));
+  t.targetInertialNumber = m.number("target_inertial_number", 0, Range::positive(1));
   if (m.has("scale_each_csa") && m.boolean("scale_each_csa", true) && t.timeScaling == TimeScaling::None)
     m.failAt("scale_each_csa", "has no effect with test.time_scaling: none", "test.time_scaling: frequency or density");
   t.scaleEachCsa = t.timeScaling != TimeScaling::None && m.boolean("scale_each_csa", true);
@@ -590,11 +589,17 @@ void readTest(const MapReader& root, const NumericsSpec& numerics, CyclicTestSpe
                "numerics.fixed_time_step_s: 0, or no test.time_step_factor");
   }
 
-  if (t.timeScaling != TimeScaling::None && t.targetInertialNumber > numerics.inertialLimit)
-    m.failAt("target_inertial_number",
-             yaml::formatNumber(t.targetInertialNumber) + " is above numerics.inertial_limit " +
-                 yaml::formatNumber(numerics.inertialLimit),
-             "a target at most numerics.inertial_limit (raise the limit explicitly to accept a faster test)");
+  // A given target above the limit is refused here; the default target is capped at a given limit.
+  if (t.timeScaling != TimeScaling::None && t.targetInertialNumber > 0)
+    for (double csa : t.csa) {
+      const double limit = numerics.inertialLimit > 0 ? numerics.inertialLimit : defaultTargetInertialNumber(csa);
+      if (t.targetInertialNumber > limit)
+        m.failAt("target_inertial_number",
+                 yaml::formatNumber(t.targetInertialNumber) + " is above " +
+                     (numerics.inertialLimit > 0 ? "numerics.inertial_limit " : "the default numerics.inertial_limit ") +
+                     yaml::formatNumber(limit) + " at CSA " + yaml::formatNumber(100 * csa) + " %",
+                 "a target at most numerics.inertial_limit (raise the limit explicitly to accept a faster test)");
+    }
 }
 
 void readNumerics(const MapReader& root, NumericsSpec& n) {
@@ -605,7 +610,7 @@ void readNumerics(const MapReader& root, NumericsSpec& n) {
   n.timeStepFactorGiven = m.has("time_step_factor");
   n.fixedTimeStep = m.number("fixed_time_step_s", 0, Range::closed(0, 1e6, "s"));
   n.skinFactor = m.number("skin_factor", 0.3, Range::positive(2));
-  n.inertialLimit = m.number("inertial_limit", 1e-3, Range::positive(1));
+  n.inertialLimit = m.number("inertial_limit", 0, Range::positive(1));
   n.inertialAction =
       m.choice("inertial_action", 0, {"warn", "fail"}) == 0 ? InertialAction::Warn : InertialAction::Fail;
   n.particlesPerPart = m.integer("particles_per_part", 10000, 0, std::int64_t{1} << 40, "particles (0: never partition)");
@@ -681,7 +686,8 @@ std::vector<PointParameter> readPointParameters(const MapReader& m, const Campai
 double settingOf(const CampaignSpec& spec, const std::string& name) {
   if (name == "time_step_factor") return spec.numerics.timeStepFactor;
   if (name == "test_time_step_factor") return testTimeStepFactor(spec);
-  if (name == "target_inertial_number") return spec.test.targetInertialNumber;
+  if (name == "target_inertial_number")  // a ladder sets one I for every CSA; its base is the largest CSA's
+    return targetInertialNumberAt(spec, *std::max_element(spec.test.csa.begin(), spec.test.csa.end()));
   if (name == "particles") return static_cast<double>(spec.sample.particles);
   return spec.numerics.skinFactor;
 }
@@ -1026,6 +1032,21 @@ EngineSettings engineSettings(const CampaignSpec& spec) {
   return s;
 }
 
+double defaultTargetInertialNumber(double csa) {
+  constexpr double kFastest = 2e-3, kUpTo = 0.002, kSlowest = 1e-3;
+  return csa <= kUpTo ? kFastest : std::max(kSlowest, kFastest * kUpTo / csa);
+}
+
+double targetInertialNumberAt(const CampaignSpec& spec, double csa) {
+  if (spec.test.targetInertialNumber > 0) return spec.test.targetInertialNumber;
+  const double rule = defaultTargetInertialNumber(csa);
+  return spec.numerics.inertialLimit > 0 ? std::min(rule, spec.numerics.inertialLimit) : rule;
+}
+
+double inertialLimitAt(const CampaignSpec& spec, double csa) {
+  return spec.numerics.inertialLimit > 0 ? spec.numerics.inertialLimit : defaultTargetInertialNumber(csa);
+}
+
 double testTimeStepFactor(const CampaignSpec& spec) {
   if (spec.test.timeStepFactor > 0) return spec.test.timeStepFactor;
   return spec.numerics.timeStepFactorGiven ? spec.numerics.timeStepFactor : kDefaultTestTimeStepFactor;
@@ -1096,7 +1117,7 @@ CyclicTestOptions cyclicTestOptions(const CampaignSpec& spec, double csa) {
   out.cycleCap = static_cast<int>(t.maxCycles);
   for (std::size_t c = 0; c < t.csa.size() && c < t.csaMaxCycles.size(); ++c)
     if (t.csa[c] == csa) out.cycleCap = static_cast<int>(t.csaMaxCycles[c]);
-  out.inertialLimit = spec.numerics.inertialLimit;
+  out.inertialLimit = inertialLimitAt(spec, csa);
   out.refuseAboveInertialLimit = spec.numerics.inertialAction == InertialAction::Fail;
   return out;
 }

@@ -142,7 +142,7 @@ struct CyclicTestSpec {
   std::vector<double> csa;                // single-amplitude axial strains [-] (0.002 = 0.2 %)
   double frequency = 0.0083;              // [Hz]
   TimeScaling timeScaling = TimeScaling::None;
-  double targetInertialNumber = 1e-3;     // [-], for timeScaling != None
+  double targetInertialNumber = 0;        // [-] at every CSA, for timeScaling != None; 0: targetInertialNumberAt's rule
   bool scaleEachCsa = false;              // each CSA scaled to the target on its own (else the largest)
   std::int64_t maxCycles = 200;
   std::vector<std::int64_t> csaMaxCycles;  // a cap per CSA (calibrate targets' max_cycles); empty: maxCycles
@@ -161,7 +161,7 @@ struct NumericsSpec {
   bool timeStepFactorGiven = false;       // the campaign names it (then the test follows it by default)
   double fixedTimeStep = 0;               // [s]; 0 = the critical-step estimate
   double skinFactor = 0.3;                // Verlet skin / mean radius [-]
-  double inertialLimit = 1e-3;            // largest quasi-static inertial number [-]
+  double inertialLimit = 0;               // largest quasi-static inertial number [-]; 0: inertialLimitAt's rule
   InertialAction inertialAction = InertialAction::Warn;
   std::int64_t particlesPerPart = 10000;  // a sample of ≥ 2× this many particles is cut into METIS parts; 0 = never
   std::int64_t threads = 0;               // threads per task of a partitioned sample; 0 = auto (the rank's CPUs)
@@ -313,6 +313,17 @@ inline constexpr double kDefaultTestTimeStepFactor = 0.7;
 /// c during the cyclic test: test.time_step_factor; else numerics.time_step_factor if the campaign gives
 /// it (a campaign that lowers c for stability lowers it everywhere); else kDefaultTestTimeStepFactor.
 double testTimeStepFactor(const CampaignSpec& spec);
+/// The default time scaling's target inertial number at a CSA, per CSA as the full-size error studies
+/// chose it (jobs/examples/convergence-report/, jobs/examples/paper-i-per-csa-report/): I = 2e-3 up to a CSA of
+/// 0.2 %, where N_U stays within 5 % of the paper's time scale, and 1e-3 from 0.4 %, where 2e-3 is 6.8 %
+/// off; between them 2e-3·(0.2 %/CSA), so the bias, which grows with the amplitude, has no step.
+double defaultTargetInertialNumber(double csa);
+/// The inertial number a time-scaled test at this CSA is loaded to: test.target_inertial_number, else
+/// defaultTargetInertialNumber, never above a numerics.inertial_limit the campaign gives.
+double targetInertialNumberAt(const CampaignSpec& spec, double csa);
+/// The quasi-static limit a test at this CSA warns (or fails) above: numerics.inertial_limit, else the
+/// default target itself, the fastest loading the error studies accepted at that amplitude.
+double inertialLimitAt(const CampaignSpec& spec, double csa);
 /// λ while consolidating: consolidation.damping, else numerics.damping.
 inline double consolidationDamping(const CampaignSpec& spec) {
   return spec.consolidation.damping >= 0 ? spec.consolidation.damping : spec.numerics.damping;

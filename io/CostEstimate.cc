@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -118,10 +119,11 @@ CostEstimate estimate(const CampaignSpec& spec, bool eachPoint) {
   for (double csa : t.csa) {
     const double scaled = t.scaleEachCsa ? csa : csaMax;
     double f = t.frequency, rho = spec.numerics.density;
+    const double target = targetInertialNumberAt(spec, scaled);
     if (t.timeScaling == TimeScaling::Frequency)
-      f = t.targetInertialNumber / (2 * M_PI * scaled * plan.d50 * std::sqrt(rho / sigma0));
+      f = target / (2 * M_PI * scaled * plan.d50 * std::sqrt(rho / sigma0));
     else if (t.timeScaling == TimeScaling::Density)
-      rho = sigma0 * std::pow(t.targetInertialNumber / (2 * M_PI * scaled * f * plan.d50), 2);
+      rho = sigma0 * std::pow(target / (2 * M_PI * scaled * f * plan.d50), 2);
     // core/README.md §3 with the engine's own per-particle spring: the smallest grain limits Δt for both laws.
     const double dt = spec.numerics.fixedTimeStep > 0
                           ? spec.numerics.fixedTimeStep
@@ -310,8 +312,14 @@ std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreS
       << (k.overridden.empty() ? std::string() : ", the campaign overrides " + yaml::joinChoices(k.overridden, ", "))
       << "\n";
 
-  std::vector<std::string> inertial;
+  std::vector<std::string> inertial, limits;
   for (double i : plan.peakInertialNumber) inertial.push_back(num(i, 2));
+  for (double csa : t.csa) limits.push_back(num(inertialLimitAt(spec, csa)));
+  std::vector<std::string> targets;
+  for (double csa : t.csa) targets.push_back(num(targetInertialNumberAt(spec, csa)));
+  const bool oneTarget = std::adjacent_find(targets.begin(), targets.end(), std::not_equal_to<>()) == targets.end();
+  const bool oneLimit = std::adjacent_find(limits.begin(), limits.end(), std::not_equal_to<>()) == limits.end();
+  const double csaLargest = *std::max_element(t.csa.begin(), t.csa.end());
   if (t.scaleEachCsa) {
     std::vector<std::string> each;
     for (std::size_t c = 0; c < t.csa.size(); ++c)
@@ -320,17 +328,18 @@ std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreS
                                                               : num(plan.csaDensity[c]) + " kg/m^3"));
     o << "  cyclic test:   " << (t.timeScaling == TimeScaling::Frequency ? "f" : "density") << " per CSA ("
       << yaml::joinChoices(each, ", ") << "), " << toString(t.timeScaling) << " scaled to inertial number "
-      << num(t.targetInertialNumber) << " at each CSA";
+      << (oneTarget ? targets.front() + " at each CSA" : yaml::joinChoices(targets, ", ") + " per CSA");
   } else {
     o << "  cyclic test:   f " << num(plan.frequency) << " Hz, density " << num(plan.testDensity) << " kg/m^3";
     if (t.timeScaling != TimeScaling::None)
-      o << " (" << toString(t.timeScaling) << " scaled to inertial number " << num(t.targetInertialNumber)
-        << " at the largest CSA)";
+      o << " (" << toString(t.timeScaling) << " scaled to inertial number "
+        << num(targetInertialNumberAt(spec, csaLargest)) << " at the largest CSA)";
   }
-  o << "; peak inertial number " << yaml::joinChoices(inertial, ", ") << " (limit " << num(n.inertialLimit) << ", "
-    << toString(n.inertialAction) << ")\n";
-  const bool tooFast = std::any_of(plan.peakInertialNumber.begin(), plan.peakInertialNumber.end(),
-                                   [&](double i) { return i > n.inertialLimit; });
+  o << "; peak inertial number " << yaml::joinChoices(inertial, ", ") << " (limit "
+    << (oneLimit ? limits.front() : yaml::joinChoices(limits, ", ")) << ", " << toString(n.inertialAction) << ")\n";
+  bool tooFast = false;
+  for (std::size_t c = 0; c < t.csa.size(); ++c)
+    tooFast = tooFast || plan.peakInertialNumber[c] > inertialLimitAt(spec, t.csa[c]) * (1 + 1e-3);
   if (tooFast) o << "                 warning: some tests exceed the quasi-static limit numerics.inertial_limit\n";
   o << "                 N_U from "
     << (t.nuCriterion == NuCriterion::Degradation ? "delta <= " + num(t.deltaF) : "p/p0 <= " + num(t.pressureRatio))
@@ -420,6 +429,11 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
   const ConsolidationSpec& c = spec.consolidation;
   const CyclicTestSpec& t = spec.test;
   const NumericsSpec& n = spec.numerics;
+  const auto perCsa = [&](const auto& at) {
+    std::vector<double> v;
+    for (double csa : t.csa) v.push_back(at(csa));
+    return v;
+  };
   json j;
   j["campaign"] = {
       {"name", spec.name},       {"type", toString(spec.type)}, {"schema", spec.schema},         {"seed", spec.seed},
@@ -469,7 +483,7 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
        {{"csa", t.csa},
         {"frequency_Hz", t.frequency},
         {"time_scaling", toString(t.timeScaling)},
-        {"target_inertial_number", t.targetInertialNumber},
+        {"target_inertial_number", perCsa([&](double csa) { return targetInertialNumberAt(spec, csa); })},
         {"max_cycles", t.maxCycles},
         {"cycles_after_first", t.cyclesAfterFirst},
         {"delta_f", t.deltaF},
@@ -483,7 +497,7 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
         {"time_step_factor", n.timeStepFactor},
         {"fixed_time_step_s", n.fixedTimeStep},
         {"skin_factor", n.skinFactor},
-        {"inertial_limit", n.inertialLimit},
+        {"inertial_limit", perCsa([&](double csa) { return inertialLimitAt(spec, csa); })},
         {"inertial_action", toString(n.inertialAction)},
         {"particles_per_part", n.particlesPerPart},
         {"threads", n.threads > 0 ? nlohmann::json(n.threads) : nlohmann::json("auto")}}},

@@ -311,7 +311,11 @@ std::vector<BadCase> cases() {
   // ---- cross-checks --------------------------------------------------------------------------------------------
   c.push_back({"TargetAboveInertialLimit",
                lines({"schema: 1", "test: {time_scaling: frequency, target_inertial_number: 0.01}"}),
-               {"test.target_inertial_number: 0.01 is above numerics.inertial_limit 0.001"}});
+               {"test.target_inertial_number: 0.01 is above the default numerics.inertial_limit 0.002 at CSA 0.1 %"}});
+  c.push_back({"TargetAboveAGivenInertialLimit",
+               lines({"schema: 1", "test: {csa_percent: [0.4], time_scaling: frequency, target_inertial_number: 2.0e-3}",
+                      "numerics: {inertial_limit: 1.5e-3}"}),
+               {"test.target_inertial_number: 0.002 is above numerics.inertial_limit 0.0015 at CSA 0.4 %"}});
   c.push_back({"CloudDenserThanTarget",
                lines({"schema: 1", "sample: {cloud_solid_fraction: 0.6}", "consolidation: {e0: 0.7}"}),
                {"sample.cloud_solid_fraction: 0.6 is not below the target solid fraction 1/(1 + e0) = 0.5882"}});

@@ -74,9 +74,15 @@ TEST(Campaign, MinimalFileTakesEveryDefault) {
 
   EXPECT_EQ(s.test.csa, (std::vector<double>{0.001, 0.002, 0.004}));
   EXPECT_DOUBLE_EQ(s.test.frequency, 0.0083);
-  EXPECT_EQ(s.test.timeScaling, TimeScaling::Frequency);  // each CSA to I = 1e-3 (core/README.md §3)
+  EXPECT_EQ(s.test.timeScaling, TimeScaling::Frequency);  // each CSA to its own I (core/README.md §3)
   EXPECT_TRUE(s.test.scaleEachCsa);
-  EXPECT_DOUBLE_EQ(s.test.targetInertialNumber, 1e-3);
+  EXPECT_DOUBLE_EQ(s.test.targetInertialNumber, 0);  // none given: the rule per CSA
+  EXPECT_DOUBLE_EQ(targetInertialNumberAt(s, 0.001), 2e-3);
+  EXPECT_DOUBLE_EQ(targetInertialNumberAt(s, 0.002), 2e-3);
+  EXPECT_DOUBLE_EQ(targetInertialNumberAt(s, 0.003), 2e-3 * 0.002 / 0.003);
+  EXPECT_DOUBLE_EQ(targetInertialNumberAt(s, 0.004), 1e-3);
+  EXPECT_DOUBLE_EQ(targetInertialNumberAt(s, 0.01), 1e-3);
+  for (double csa : {0.0005, 0.002, 0.003, 0.004, 0.02}) EXPECT_DOUBLE_EQ(inertialLimitAt(s, csa), targetInertialNumberAt(s, csa));
   EXPECT_EQ(s.test.maxCycles, 200);
   EXPECT_EQ(s.test.cyclesAfterFirst, 3);
   EXPECT_DOUBLE_EQ(s.test.deltaF, 0.05);
@@ -145,7 +151,11 @@ TEST(Campaign, DefaultsEqualTheEngineDefaults) {
   EXPECT_EQ(sample.cloudSolidFraction, coreSample.cloudSolidFraction);
   EXPECT_EQ(sample.drawBy, coreSample.drawBy);
   EXPECT_EQ(sample.finesSize, coreSample.finesSize);
+  // At 0.4 % the campaign's default quasi-static limit is the engine's (1e-3); below it the campaign's is
+  // the faster default target (Campaign.MinimalFileTakesEveryDefault).
   const CyclicTestOptions coreTest, test = cyclicTestOptions(s, 0.002);
+  EXPECT_DOUBLE_EQ(test.inertialLimit, 2e-3);
+  EXPECT_EQ(cyclicTestOptions(s, 0.004).inertialLimit, coreTest.inertialLimit);
   EXPECT_EQ(test.control, CyclicControl::Strain);
   EXPECT_EQ(test.csa, coreTest.csa);
   EXPECT_EQ(test.frequency, coreTest.frequency);
@@ -154,7 +164,6 @@ TEST(Campaign, DefaultsEqualTheEngineDefaults) {
   EXPECT_EQ(test.pressureRatio, coreTest.pressureRatio);
   EXPECT_EQ(test.cyclesAfterFirst, coreTest.cyclesAfterFirst);
   EXPECT_EQ(test.cycleCap, coreTest.cycleCap);
-  EXPECT_EQ(test.inertialLimit, coreTest.inertialLimit);
   EXPECT_EQ(test.refuseAboveInertialLimit, coreTest.refuseAboveInertialLimit);
   const ParticleSizeDistribution psd = targetPsd(s);
   EXPECT_EQ(psd.sieveCount(), 20u);
@@ -361,6 +370,24 @@ TEST(CostEstimate, TimeScalingHitsTheTargetAtTheLargestCsa) {
   EXPECT_NEAR(pd.peakInertialNumber.back(), 2e-4, 1e-12);
   EXPECT_DOUBLE_EQ(pd.frequency, 0.0083);
   EXPECT_LT(pd.testDensity, 1e13);
+}
+
+TEST(CostEstimate, TheDefaultTimeScalingLoadsEachCsaToItsOwnInertialNumber) {
+  // No target given: 2e-3 up to CSA 0.2 %, 1e-3 from 0.4 % (defaultTargetInertialNumber), so at 0.1 and
+  // 0.2 % a cycle takes half the steps it took at 1e-3, and 0.4 % is as before.
+  TempDir dir;
+  const CostEstimate p = estimateCost(load(dir, "schema: 1\n"));
+  ASSERT_EQ(p.peakInertialNumber.size(), 3u);
+  EXPECT_NEAR(p.peakInertialNumber[0], 2e-3, 1e-15);
+  EXPECT_NEAR(p.peakInertialNumber[1], 2e-3, 1e-15);
+  EXPECT_NEAR(p.peakInertialNumber[2], 1e-3, 1e-15);
+  const CostEstimate old = estimateCost(load(dir, "schema: 1\ntest: {target_inertial_number: 1.0e-3}\n"));
+  EXPECT_NEAR(old.csaStepsPerCycle[0] / p.csaStepsPerCycle[0], 2, 1e-9);
+  EXPECT_NEAR(old.csaStepsPerCycle[1] / p.csaStepsPerCycle[1], 2, 1e-9);
+  EXPECT_DOUBLE_EQ(old.csaStepsPerCycle[2], p.csaStepsPerCycle[2]);
+  // A limit the campaign gives caps the default target (the campaign stays quasi-static by its own rule).
+  const CostEstimate capped = estimateCost(load(dir, "schema: 1\nnumerics: {inertial_limit: 1.0e-3}\n"));
+  for (std::size_t c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(capped.csaStepsPerCycle[c], old.csaStepsPerCycle[c]);
 }
 
 TEST(CostEstimate, EachCsaScaledOnItsOwn) {
