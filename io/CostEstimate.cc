@@ -405,7 +405,10 @@ std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreS
   return o.str();
 }
 
-std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreState store) {
+namespace {
+
+// The resolved settings: every default filled in, time scaling and limits per CSA.
+nlohmann::json specJson(const CampaignSpec& spec) {
   using nlohmann::json;
   const MaterialSpec& m = spec.material;
   json covs = json::array();
@@ -421,9 +424,6 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
                        {"specific_gravity", m.specificGravity}};
   if (m.eMax) materialJson["e_max"] = *m.eMax;
   if (m.eMin) materialJson["e_min"] = *m.eMin;
-  json seeds = json::object();
-  for (const auto& [name, seed] : plan.exampleSeeds) seeds[name] = seed;
-
   const SamplingSpec& s = spec.sample;
   const ContactSpec& k = spec.contact;
   const ConsolidationSpec& c = spec.consolidation;
@@ -435,10 +435,7 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
     return v;
   };
   json j;
-  j["campaign"] = {
-      {"name", spec.name},       {"type", toString(spec.type)}, {"schema", spec.schema},         {"seed", spec.seed},
-      {"file", spec.sourcePath}, {"store", spec.storePath},     {"store_state", toString(store)}};
-  j["spec"] = {
+  j = {
       {"material", materialJson},
       {"sample",
        {{"cov", covs},
@@ -507,6 +504,35 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
         {"fabric", spec.outputs.fabric}}},
       {"checkpoint", {{"interval_s", spec.checkpoint.interval}}},
   };
+  json packings = json::array();
+  for (const ImportedPacking& f : s.packings) {
+    packings.push_back({{"file", f.path},
+                        {"format", toString(f.format)},
+                        {"format_detected", f.detected},
+                        {"particles", f.particles},
+                        {"cell_m", {{f.cell(0, 0), f.cell(0, 1), f.cell(0, 2)},
+                                    {f.cell(1, 0), f.cell(1, 1), f.cell(1, 2)},
+                                    {f.cell(2, 0), f.cell(2, 1), f.cell(2, 2)}}},
+                        {"void_ratio", f.voidRatio},
+                        {"d50_m", f.d50},
+                        {"max_relative_overlap", f.maxOverlap},
+                        {"wrapped", f.wrapped}});
+  }
+  j["sample"]["packing"] = packings;
+  return j;
+}
+
+}  // namespace
+
+std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreState store) {
+  using nlohmann::json;
+  json seeds = json::object();
+  for (const auto& [name, seed] : plan.exampleSeeds) seeds[name] = seed;
+  json j;
+  j["campaign"] = {
+      {"name", spec.name},       {"type", toString(spec.type)}, {"schema", spec.schema},         {"seed", spec.seed},
+      {"file", spec.sourcePath}, {"store", spec.storePath},     {"store_state", toString(store)}};
+  j["spec"] = specJson(spec);
   j["plan"] = {{"cov_levels", plan.covLevels},
                {"realizations_per_cov", plan.realizations},
                {"samples", plan.samples},
@@ -539,22 +565,20 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
                {"consolidation_particle_steps", plan.consolidationParticleSteps},
                {"parts", plan.parts},
                {"threads_per_task", plan.threadsPerTask}};
-  json packings = json::array();
-  for (const ImportedPacking& f : s.packings) {
-    packings.push_back({{"file", f.path},
-                        {"format", toString(f.format)},
-                        {"format_detected", f.detected},
-                        {"particles", f.particles},
-                        {"cell_m", {{f.cell(0, 0), f.cell(0, 1), f.cell(0, 2)},
-                                    {f.cell(1, 0), f.cell(1, 1), f.cell(1, 2)},
-                                    {f.cell(2, 0), f.cell(2, 1), f.cell(2, 2)}}},
-                        {"void_ratio", f.voidRatio},
-                        {"d50_m", f.d50},
-                        {"max_relative_overlap", f.maxOverlap},
-                        {"wrapped", f.wrapped}});
-  }
-  j["spec"]["sample"]["packing"] = packings;
   return j.dump(2) + "\n";
+}
+
+std::string settingsRecord(const CampaignSpec& spec, const CostEstimate& plan) {
+  nlohmann::json j = specJson(spec);
+  // Where the files lie, how often checkpoints are written and how many threads run change no result.
+  j["material"].erase("source");
+  for (auto& f : j["sample"]["packing"]) f.erase("file");
+  j.erase("checkpoint");
+  j["numerics"].erase("threads");
+  j["loading"] = {{"frequency_per_csa_Hz", plan.csaFrequency},
+                  {"test_density_per_csa_kg_m3", plan.csaDensity},
+                  {"time_step_per_csa_s", plan.csaTimeStep}};
+  return j.dump();
 }
 
 }  // namespace sgf

@@ -3,8 +3,10 @@
 // and tests, how their seeds are made, and what they cost. The farm's task list (mc/TaskList) is built
 // from the same spec.
 //
-// The cost is an estimate, checked against the paper's sweep as run (jobs/examples/paper-report/ and
-// paper-idle-report/: particle-steps within 3 %, CPU time within 5 % on idle cores): Δt from core/README.md §3 at the smallest possible grain (half the finest sieve; within
+// The cost is an estimate, checked against the paper's sweep as run (jobs/examples/paper-report/,
+// paper-idle-report/ and paper-i-per-csa-report/: particle-steps within 3 %; on idle cores CPU time
+// within 5 % and the wall time of 2 ranks within 2 %): Δt from core/README.md §3 at the smallest
+// possible grain (half the finest sieve; within
 // 0.1 % of the drawn samples' steps per cycle), steps per cycle 1/(f·Δt), particle-steps
 // N × (Σ over CSAs of steps per cycle × typical cycles + the consolidation's steps), at a measured rate
 // per core. The typical cycles of a test at CSA c are 1 + 6·(0.2 %/c)^1.1: the calibrated law
@@ -86,5 +88,10 @@ std::string convergenceSamplesLine(const CampaignSpec& spec, const CostEstimate&
 std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreState store, int ranks = 0);
 /// The same as JSON, with every resolved key of the spec (SI units).
 std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreState store);
+/// The resolved settings that define a campaign's results, as compact JSON: every default filled in,
+/// the time scaling and limits per CSA, and the loading (f, ρ, Δt per CSA) the plan derives from them;
+/// no file paths, checkpoint interval or thread count. A store records it when it is made, so that a
+/// later version whose defaults differ refuses to resume it (io/CampaignStoreCheck.h).
+std::string settingsRecord(const CampaignSpec& spec, const CostEstimate& plan);
 
 }  // namespace sgf

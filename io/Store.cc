@@ -700,6 +700,7 @@ void createStore(const std::string& path, const StoreCreateInfo& info) {
     h5::writeStringAttribute(f, "campaign_type", info.campaignType);
     if (!info.packingFingerprints.empty())
       h5::writeStringAttribute(f, kPackingFingerprintsAttribute, info.packingFingerprints);
+    if (!info.settings.empty()) h5::writeStringAttribute(f, kCampaignSettingsAttribute, info.settings);
     std::string names;
     for (std::size_t i = 0; i < info.parameterNames.size(); ++i) {
       if (i) names += ',';

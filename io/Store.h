@@ -90,6 +90,7 @@ struct StoreCreateInfo {
   std::vector<double> csa, sieveSize, targetPercentFiner;
   std::vector<StorePlanRow> rows;                // [T]
   std::string packingFingerprints;               // sample.packing's files (packingFingerprints); "" = generated
+  std::string settings;                          // the resolved settings (settingsRecord); "" = not recorded
 };
 
 /// The layout a campaign's store has.

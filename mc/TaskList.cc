@@ -84,6 +84,7 @@ StoreCreateInfo storeCreateInfo(const CampaignSpec& spec, const TaskList& plan) 
   info.nuCriterion = spec.test.nuCriterion;
   info.campaignType = toString(spec.type);
   info.packingFingerprints = packingFingerprints(spec);
+  info.settings = settingsRecord(spec, estimateCost(spec));
   for (const PointParameter& p : spec.pointParameters()) info.parameterNames.push_back(p.name);
   const std::size_t S = spec.material.sieveSize.size();
   for (const CovLevel& level : spec.sample.cov) {

@@ -10,14 +10,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "Campaign.h"
 #include "CampaignStoreCheck.h"
 #include "Checkpoint.h"
+#include "CostEstimate.h"
 #include "Error.h"
 #include "FakeTask.h"
 #include "FarmTestSupport.h"
+#include "Hdf5.h"
 #include "TaskList.h"
 #include "RecordSchema.h"
 #include "Store.h"
@@ -206,6 +209,55 @@ TEST(Store, ReopensAfterItsWriterWasKilled) {
   EXPECT_EQ(w.statuses()[0], TaskStatus::Done);
   EXPECT_EQ(w.statuses()[1], TaskStatus::Pending);
   w.close();
+  EXPECT_EQ(inspectStore(f.spec), StoreState::SameCampaign);
+}
+
+// Replaces the store's settings record (nullptr: removes it, as in a store made before it was recorded).
+void rewriteSettings(const std::string& path, const nlohmann::json* record) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Adelete(f, kCampaignSettingsAttribute), 0);
+  if (record) h5::writeStringAttribute(f, kCampaignSettingsAttribute, record->dump());
+  H5Fclose(f);
+}
+
+TEST(Store, RefusesToResumeWhenThisVersionResolvesTheSameTextDifferently) {
+  Fixture f;
+  createStore(f.spec.storePath, storeCreateInfo(f.spec, f.plan));
+  std::string recorded;
+  {
+    const hid_t file = H5Fopen(f.spec.storePath.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_TRUE(h5::readStringAttribute(file, kCampaignSettingsAttribute, recorded));
+    H5Fclose(file);
+  }
+  EXPECT_EQ(recorded, settingsRecord(f.spec, estimateCost(f.spec)));
+  const nlohmann::json own = nlohmann::json::parse(recorded);
+
+  // An older version's default: the same text, another target inertial number at the first CSA.
+  nlohmann::json older = own;
+  older["test"]["target_inertial_number"][0] = 0.5 * own["test"]["target_inertial_number"][0].get<double>();
+  rewriteSettings(f.spec.storePath, &older);
+  const std::string before = test::readText(f.spec.storePath);
+  try {
+    inspectStore(f.spec);
+    FAIL() << "a store made with other resolved settings was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("test.target_inertial_number[0]: "), std::string::npos) << what;
+    EXPECT_NE(what.find("resume it with the version that made it"), std::string::npos) << what;
+  }
+  EXPECT_EQ(test::readText(f.spec.storePath), before);  // refused, untouched
+
+  // A derived number rounded differently in its last bits (another libm) is the same setting.
+  nlohmann::json rounded = own;
+  double& dt = rounded["loading"]["time_step_per_csa_s"][0].get_ref<double&>();
+  dt *= 1 + 4e-16;
+  rewriteSettings(f.spec.storePath, &rounded);
+  EXPECT_EQ(inspectStore(f.spec), StoreState::SameCampaign);
+
+  // A store made before the record existed resumes on its text alone.
+  rewriteSettings(f.spec.storePath, nullptr);
   EXPECT_EQ(inspectStore(f.spec), StoreState::SameCampaign);
 }
 
