@@ -4,14 +4,13 @@
 # particles and ρ = 1e13 kg/m³ (the paper loads at f = 0.0083 Hz; see the cost below).
 #   mpirun -n 64 sgf-mc jobs/examples/paper.yaml      (cluster-sized: see jobs/slurm/campaign.sbatch)
 #   sgf-mc analyze paper.h5                           (tables, fatigue curves, histograms, ensembles)
-# Cost (`sgf-mc check`): each CSA time-scaled to I = 1e-3 (the default; within 2.1 % of the paper's time
-# scale on N_U, jobs/examples/convergence-report/), the test at c = 0.7, 8.2 cycles per test on average
-# and 70,000 consolidation steps per sample: 8.4e10 particle-steps, about 2.3 h on one core. Measured,
-# the whole sweep (jobs/examples/paper-report/): 8.28e10 particle-steps, 2.81 CPU-hours, 1 h 43 min wall
-# with `mpirun -n 2` on a 2-core machine shared with builds; a 40-sample fraction on 2 idle cores
-# (jobs/examples/paper-idle-report/) ran at 1.02e7 particle-steps per CPU-second, which puts the whole
-# sweep at about 1 h 9 min there (extrapolated). `frequency_Hz: 0.0083`
-# instead gives the paper's own time scale at about 3x the cost.
+# Cost (`sgf-mc check`): each CSA time-scaled on its own (the default: I = 2e-3 at 0.1 and 0.2 %, 1e-3 at
+# 0.4 %; mean N_U +2.3 / +4.6 / +2.1 % from the paper's time scale, core/README.md §3), the test at
+# c = 0.7, 8.2 cycles per test on average and 70,000 consolidation steps per sample: 6.8e10
+# particle-steps, about 1.9 h on one core, 57 min on 2. Measured, the whole sweep on 2 idle cores
+# (jobs/examples/paper-i-per-csa-report/): 6.74e10 particle-steps, 115 CPU-minutes, 58 min 17 s wall
+# with `mpirun -n 2`. `test.target_inertial_number: 1.0e-3` gives the former default (at 1.23x the
+# cost: jobs/examples/paper-report/), `frequency_Hz: 0.0083` the paper's own time scale (about 3x).
 # jobs/examples/paper-small.yaml: the same shape in minutes.
 schema: 1
 
@@ -36,8 +35,8 @@ consolidation:
 
 test:
   csa_percent: [0.1, 0.2, 0.4]
-  # the default loading: each CSA time-scaled to I = 1e-3 (convergence-report/); `frequency_Hz: 0.0083`
-  # instead gives the paper's own time scale at about 4x the cost
+  # the default loading: each CSA time-scaled on its own (I = 2e-3 up to 0.2 %, 1e-3 from 0.4 %);
+  # `frequency_Hz: 0.0083` instead gives the paper's own time scale
   max_cycles: 200
 
 numerics:
