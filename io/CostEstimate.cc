@@ -434,8 +434,7 @@ nlohmann::json specJson(const CampaignSpec& spec) {
     for (double csa : t.csa) v.push_back(at(csa));
     return v;
   };
-  json j;
-  j = {
+  json j = {
       {"material", materialJson},
       {"sample",
        {{"cov", covs},
