@@ -21,6 +21,11 @@ struct ContactList {
   std::vector<Vec3> shearForce;        // F_s on j [N]
   std::vector<Vec3> rollingMoment;     // M_r on j [N·m]; empty for a law without rolling
   std::vector<double> twistingMoment;  // M_tw on j along n [N·m]; empty for a law without twisting
+  // Constants of each candidate pair under the engine's law: k_n [N/m], and 1/(2·k_t) and
+  // 1/(2·k_t·r_i·r_j), which turn a slip's change of stored energy into its loss. Derived, not state:
+  // a build or a renumbering leaves them empty, and the engine refreshes them before its next force
+  // pass, so the law spends no division on them.
+  std::vector<double> normalStiffness, shearCompliance, rotationCompliance;
 
   // Reference state of the last build, for the rebuild criterion.
   std::vector<Vec3> s0;

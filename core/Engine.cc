@@ -25,7 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 // doubles per instruction) and for the x86-64 baseline (two), picked at load time by the CPU. Both are
 // the same IEEE operations lane by lane, so the choice changes the speed and never a bit of the result.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SGF_BATCH_CLONES __attribute__((target_clones("avx2", "default")))
+#define SGF_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define SGF_BATCH_CLONES
 #endif
@@ -45,15 +45,15 @@ SGF_BATCH_CLONES double dampedUpdate(double* __restrict vel, const double* __res
   for (; k + 4 <= n; k += 4)
     for (std::size_t l = 0; l < 4; ++l) {
       const double v0 = vel[k + l], fk = f[k + l], im = invM[k + l];
-      const double fd = -std::copysign(lambda * std::abs(fk), v0 + halfDt * fk * im);
-      const double next = v0 + dt * (fk + fd) * im;
+      const double fd = -std::copysign(lambda * std::abs(fk), std::fma(halfDt * fk, im, v0));
+      const double next = std::fma(dt * (fk + fd), im, v0);
       work[l] -= fd * (v0 + next);
       vel[k + l] = next;
     }
   for (; k < n; ++k) {
     const double v0 = vel[k], fk = f[k], im = invM[k];
-    const double fd = -std::copysign(lambda * std::abs(fk), v0 + halfDt * fk * im);
-    const double next = v0 + dt * (fk + fd) * im;
+    const double fd = -std::copysign(lambda * std::abs(fk), std::fma(halfDt * fk, im, v0));
+    const double next = std::fma(dt * (fk + fd), im, v0);
     work[0] -= fd * (v0 + next);
     vel[k] = next;
   }
@@ -69,8 +69,8 @@ SGF_BATCH_CLONES void advanceDiagonal(double* __restrict s, double* __restrict x
   const double h0 = h[0], h1 = h[1], h2 = h[2], g0 = hInv[0], g1 = hInv[1], g2 = hInv[2];
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = 3 * i;
-    const double sx = s[k] + g0 * (v[k] * dt), sy = s[k + 1] + g1 * (v[k + 1] * dt),
-                 sz = s[k + 2] + g2 * (v[k + 2] * dt);
+    const double sx = std::fma(g0, v[k] * dt, s[k]), sy = std::fma(g1, v[k + 1] * dt, s[k + 1]),
+                 sz = std::fma(g2, v[k + 2] * dt, s[k + 2]);
     s[k] = sx;
     s[k + 1] = sy;
     s[k + 2] = sz;
@@ -79,7 +79,7 @@ SGF_BATCH_CLONES void advanceDiagonal(double* __restrict s, double* __restrict x
     x[k + 2] = h2 * sz;
     // Displacement since the list was built, in the current cell (the Verlet criterion).
     const double dx = h0 * (sx - s0[k]), dy = h1 * (sy - s0[k + 1]), dz = h2 * (sz - s0[k + 2]);
-    disp2[i] = (dx * dx + dy * dy) + dz * dz;
+    disp2[i] = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
   }
 }
 }  // namespace
@@ -161,6 +161,7 @@ void Engine::setContactParams(const ContactParams& law) {
   const double before = track ? elasticEnergy() : 0.0;
   law_ = law;
   for (std::size_t i = 0; i < p_.size(); ++i) p_.stiffness[i] = particleStiffness(law_, p_.radius[i]);
+  list_.normalStiffness.clear();
   const std::size_t m = list_.candidates();
   if (law_.rolling && list_.rollingMoment.size() != m) list_.rollingMoment.assign(m, Vec3::Zero());
   if (!law_.rolling) list_.rollingMoment.clear();
@@ -506,8 +507,27 @@ void Engine::computeForces(double dtIncrement) {
 // scene, 20,000 particles or more at the default 10,000 per part, always prefetches).
 constexpr std::int32_t kPrefetchAhead = 16;
 
+// k_n is the same product and quotient as normalStiffness, so the same double the law used to compute.
+void Engine::refreshPairConstants() {
+  const CundallStrackConstants law(law_);
+  const std::size_t m = list_.candidates();
+  list_.normalStiffness.resize(m);
+  list_.shearCompliance.resize(m);
+  list_.rotationCompliance.resize(m);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::int32_t c = list_.rowStart[i]; c < list_.rowStart[i + 1]; ++c) {
+      const std::int32_t j = list_.partner[c];
+      const double kn = law.normalStiffness(p_.stiffness[i], p_.stiffness[j]);
+      const double halfShear = 0.5 / (law.shearRatio * kn);
+      list_.normalStiffness[c] = kn;
+      list_.shearCompliance[c] = halfShear;
+      list_.rotationCompliance[c] = halfShear / (p_.radius[i] * p_.radius[j]);
+    }
+}
+
 template <bool Rolling, bool Twisting>
 void Engine::computeForcesWith(double dt) {
+  if (list_.normalStiffness.size() != list_.candidates() || list_.candidates() == 0) refreshPairConstants();
   PartSums total;
   if (partStart_.empty()) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
@@ -594,7 +614,7 @@ void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, do
 // law over the batch (ContactBatch.h); add the results to the particles in candidate order. The sums
 // run in exactly the order of a one-pair loop, so the trajectory is bit-identical to it.
 template <bool Rolling, bool Twisting, bool Partitioned, bool Prefetch>
-void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
   const CundallStrackConstants law(law_);
   const auto& shifts = cell_.shifts();
   const Mat3 l = appliedGradient_;
@@ -602,7 +622,9 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
   const Vec3* v = p_.v.data();
   const Vec3* w = p_.omega.data();
   const double* r = p_.radius.data();
-  const double* k = p_.stiffness.data();
+  const double* kn = list_.normalStiffness.data();
+  const double* shearCompliance = list_.shearCompliance.data();
+  const double* rotationCompliance = list_.rotationCompliance.data();
   Vec3* force = p_.force.data();
   Vec3* torque = p_.torque.data();
   const std::int32_t* rowStart = list_.rowStart.data();
@@ -615,7 +637,6 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
 
   ContactBatch batch;  // on the stack: one per thread of a partitioned scene
   constexpr int kSize = ContactBatch::kSize;
-  std::int32_t slotOf[kSize];
   std::int32_t cutOf[kSize];  // partitioned: the pair's cut slot, or −1 for a partner in this part
 
   Mat3 moment = Mat3::Zero();
@@ -636,7 +657,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         fi.setZero();
         ti.setZero();
       }
-      const std::int32_t c = slotOf[m], j = batch.jj[m];
+      const std::int32_t c = batch.cc[m], j = batch.jj[m];
       Vec3* fj = force + j;
       Vec3* tj = torque + j;
       if constexpr (Partitioned) {
@@ -653,31 +674,27 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
       ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);
       *tj += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
       if constexpr (Rolling) {
-        const Vec3 mr(batch.mx[m], batch.my[m], batch.mz[m]);
         rollingLoss += batch.rollingLoss[m];
-        rolling[c] = mr;
-        ti -= mr;
-        *tj += mr;
+        rolling[c] = Vec3(batch.mx[m], batch.my[m], batch.mz[m]);
       }
       if constexpr (Twisting) {
-        const Vec3 mt(batch.twx[m], batch.twy[m], batch.twz[m]);
         rollingLoss += batch.twistingLoss[m];
         twisting[c] = batch.mt[m];
-        ti -= mt;
-        *tj += mt;
       }
       for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.moment[e][m];
     }
   };
 
   batch.r = r;
-  batch.k = k;
+  batch.kn = kn;
+  batch.shearCompliance = shearCompliance;
+  batch.rotationCompliance = rotationCompliance;
   batch.v = v->data();
   batch.w = w->data();
-  // The histories of a batch's pairs, once its touching pairs are known.
+  // The constants and histories of a batch's pairs, once its touching pairs are known.
   const auto gather = [&](int n) {
     for (int m = 0; m < n; ++m) {
-      const std::int32_t c = slotOf[m];
+      const std::int32_t c = batch.cc[m];
       batch.sx[m] = shear[c][0]; batch.sy[m] = shear[c][1]; batch.sz[m] = shear[c][2];
       if constexpr (Rolling) {
         batch.mx[m] = rolling[c][0]; batch.my[m] = rolling[c][1]; batch.mz[m] = rolling[c][2];
@@ -708,7 +725,6 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         __builtin_prefetch(torque + j, 1);
         __builtin_prefetch(v + j);
         __builtin_prefetch(w + j);
-        __builtin_prefetch(k + j);
       }
       if constexpr (Partitioned) {
         cutOf[n] = -1;
@@ -729,7 +745,7 @@ void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums,
         if constexpr (Twisting) twisting[c] = 0;
       }
       active[c] = touches;
-      slotOf[n] = c;
+      batch.cc[n] = c;
       batch.ii[n] = static_cast<std::int32_t>(i);
       batch.jj[n] = j;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;

@@ -136,6 +136,7 @@ private:
   void updateTimeStep();
   void sortForLocality();
   void computeForces(double dtIncrement);
+  void refreshPairConstants();
   template <bool Rolling, bool Twisting>
   void computeForcesWith(double dtIncrement);
   struct PartSums {  // one part's share of the global sums, added in part order

@@ -352,7 +352,15 @@ TEST(Stability, E0NearTheLoosestReachable) {
 TEST(Stability, E0LooserThanReachableStopsNamingBothVoidRatios) {
   Case c = named("e0 = 0.72 (looser than reachable)");
   c.e0 = 0.72;
-  expectDiagnosed(run(c), ErrorKind::Physical, {"e0 = 0.72", "e = 0.69", "raise the initial friction"});
+  const Outcome o = run(c);
+  expectDiagnosed(o, ErrorKind::Physical, {"e0 = 0.72", "already at σ0", "raise the initial friction"});
+  // The void ratio it names is the loosest this sample reaches (about 0.70 for 300-odd particles; the
+  // exact value follows the trajectory), below the target.
+  const std::size_t at = o.error.find(": e = ");
+  ASSERT_NE(at, std::string::npos) << o.error;
+  const double reached = std::stod(o.error.substr(at + 6));
+  EXPECT_GT(reached, 0.62);
+  EXPECT_LT(reached, 0.72);
 }
 
 }  // namespace
@@ -491,7 +499,7 @@ namespace {
 
 // A frictionless jammed packing (compressed at μ = 0 to 100 kPa), rebuilt with the given law and c,
 // undamped, given small random velocities (translational and rotational) worth `kick` of its elastic energy.
-Engine undampedPacking(const ContactParams& law, double c, double kick) {
+Engine undampedPacking(const ContactParams& law, double c, double kick, unsigned seed = 3) {
   static std::optional<Engine> jammed;
   if (!jammed) {
     Engine e = test::cloud(150, 0.3, Mat3::Identity(), test::law(false, 0), test::settings(), 7);
@@ -508,7 +516,7 @@ Engine undampedPacking(const ContactParams& law, double c, double kick) {
   const Particles& p = jammed->particles();
   for (std::size_t i = 0; i < p.size(); ++i) f.addParticle(p.x[i], p.radius[i], p.id[i]);
   f.prepare();
-  RandomStream rng(3);
+  RandomStream rng(seed);
   std::vector<Vec3> v(p.size()), w(p.size());
   double kinetic = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -632,22 +640,29 @@ TEST(Stability, PhaseAveragedCollisionErrorIsAGainEqualToItsMeanSquare) {
 
 // In a packing that collisions keep phase-random, the gain adds up: a few % per 10⁵ steps at c = 0.5,
 // below 1 % at c = 0.25 over the same simulated time.
+// The gain of one 150-particle trajectory is noisy (at c = 0.5 it reaches 1.2–5 % in 40,000 steps,
+// depending on the initial velocities, and the ledger check stops some), so the test averages three
+// trajectories over a shorter time.
 TEST(Stability, UndampedCollisionalPackingHeatsAtHalfCAndNotAtAQuarter) {
-  double gain[2];
+  double gain[2] = {0, 0};
   const double factors[2] = {0.5, 0.25};
-  for (int k = 0; k < 2; ++k) {
-    Engine e = undampedPacking(test::law(false, 0), factors[k], 1.0);
-    const std::uint64_t steps = k == 0 ? 40'000 : 80'000;  // the same simulated time
-    e.run(steps / 4);  // past the shaking loose, into the collisional state
-    e.resetLedger();
-    const double e0 = e.ledger().initial;
-    e.run(steps);
-    gain[k] = -e.energyImbalance() / e0;
-    std::printf("| undamped, μ 0, collisional, c %.2f, %llu steps | completes | — | %.1e (gain) | | %.3g s | %llu | |\n",
-                factors[k], static_cast<unsigned long long>(steps), gain[k], e.timeStep(),
-                static_cast<unsigned long long>(e.stepCount()));
-  }
+  const unsigned seeds[3] = {3, 4, 5};
+  for (int k = 0; k < 2; ++k)
+    for (const unsigned seed : seeds) {
+      Engine e = undampedPacking(test::law(false, 0), factors[k], 1.0, seed);
+      const std::uint64_t steps = k == 0 ? 16'000 : 32'000;  // the same simulated time
+      e.run(steps / 4);  // past the shaking loose, into the collisional state
+      e.resetLedger();
+      const double e0 = e.ledger().initial;
+      e.run(steps);
+      const double g = -e.energyImbalance() / e0;
+      gain[k] += g / 3;
+      std::printf("| undamped, μ 0, collisional, c %.2f, %llu steps, velocities %u | completes | — | %.1e (gain) | | %.3g s | %llu | |\n",
+                  factors[k], static_cast<unsigned long long>(steps), seed, g, e.timeStep(),
+                  static_cast<unsigned long long>(e.stepCount()));
+    }
   EXPECT_GT(gain[0], 0.0);
+  EXPECT_GT(gain[0], 4 * std::abs(gain[1]));
   EXPECT_LT(std::abs(gain[1]), 0.01);
 }
 
