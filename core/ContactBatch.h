@@ -46,11 +46,48 @@ struct ContactBatch {
   double fx[kSize], fy[kSize], fz[kSize];
   double tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
   double friction[kSize], rollingLoss[kSize], twistingLoss[kSize];
-  double moment[9][kSize];  // f_a·l_b, the pair's term of the stress moment Σ f ⊗ l (row-major a, b)
+
+  // The batch's sums (sum()): the stress moment Σ f ⊗ l (row-major) and the dissipations, each over four
+  // fixed lanes (pair m in lane m mod 4) combined as (0 + 1) + (2 + 3): the same order on either
+  // instruction set.
+  double momentTotal[9], frictionTotal, rollingLossTotal;
 
   template <bool Rolling, bool Twisting>
   void evaluate(int n, const CundallStrackConstants& law, double dt, const Mat3& gradient);
+  template <bool Rolling, bool Twisting>
+  void sum(int n);
 };
+
+namespace batch {
+__attribute__((always_inline)) inline double laneSum(const double* a, int n) {
+  double lane[4] = {0, 0, 0, 0};
+  int m = 0;
+  for (; m + 4 <= n; m += 4)
+    for (int l = 0; l < 4; ++l) lane[l] += a[m + l];
+  for (int l = 0; m < n; ++m, ++l) lane[l] += a[m];
+  return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+}
+// Σ a·b over the batch, in the lanes of laneSum, each product rounded before it is added.
+__attribute__((always_inline)) inline double laneSumOfProducts(const double* a, const double* b, int n) {
+  double lane[4] = {0, 0, 0, 0};
+  int m = 0;
+  for (; m + 4 <= n; m += 4)
+    for (int l = 0; l < 4; ++l) lane[l] += a[m + l] * b[m + l];
+  for (int l = 0; m < n; ++m, ++l) lane[l] += a[m] * b[m];
+  return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+}
+}  // namespace batch
+
+template <bool Rolling, bool Twisting>
+__attribute__((always_inline)) inline void ContactBatch::sum(int n) {
+  const double* f[3] = {fx, fy, fz};
+  const double* l[3] = {bx, by, bz};
+  for (int e = 0; e < 9; ++e) momentTotal[e] = batch::laneSumOfProducts(f[e / 3], l[e % 3], n);
+  frictionTotal = batch::laneSum(friction, n);
+  rollingLossTotal = 0;
+  if constexpr (Rolling) rollingLossTotal += batch::laneSum(rollingLoss, n);
+  if constexpr (Twisting) rollingLossTotal += batch::laneSum(twistingLoss, n);
+}
 
 namespace batch {
 // a·b + c rounded once: one instruction in the AVX2 + FMA clone, libm's exact fma on the baseline, so
@@ -147,9 +184,6 @@ __attribute__((always_inline)) inline void ContactBatch::evaluate(int n, const C
     fx[m] = mulAdd(fn, nx, fsx);
     fy[m] = mulAdd(fn, ny, fsy);
     fz[m] = mulAdd(fn, nz, fsz);
-    moment[0][m] = fx[m] * bx[m]; moment[1][m] = fx[m] * by[m]; moment[2][m] = fx[m] * bz[m];
-    moment[3][m] = fy[m] * bx[m]; moment[4][m] = fy[m] * by[m]; moment[5][m] = fy[m] * bz[m];
-    moment[6][m] = fz[m] * bx[m]; moment[7][m] = fz[m] * by[m]; moment[8][m] = fz[m] * bz[m];
     // F_s × n = −n × F_s: the shear force's moment about each centre per unit arm.
     const double qx = cross(fsy, nz, fsz, ny), qy = cross(fsz, nx, fsx, nz), qz = cross(fsx, ny, fsy, nx);
     // The pair's whole torque on each particle: the shear force's, minus (on i) and plus (on j) the

@@ -581,18 +581,22 @@ namespace {
 SGF_BATCH_CLONES void evaluateRolling(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
                                       const Mat3& l) {
   b.evaluate<true, false>(n, law, dt, l);
+  b.sum<true, false>(n);
 }
 SGF_BATCH_CLONES void evaluateRollingTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
                                               const Mat3& l) {
   b.evaluate<true, true>(n, law, dt, l);
+  b.sum<true, true>(n);
 }
 SGF_BATCH_CLONES void evaluateTwisting(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
                                        const Mat3& l) {
   b.evaluate<false, true>(n, law, dt, l);
+  b.sum<false, true>(n);
 }
 SGF_BATCH_CLONES void evaluateSliding(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
                                       const Mat3& l) {
   b.evaluate<false, false>(n, law, dt, l);
+  b.sum<false, false>(n);
 }
 #undef SGF_BATCH_CLONES
 
@@ -667,22 +671,21 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void Engine::pairLoo
         }
       }
       shear[c] = Vec3(batch.sx[m], batch.sy[m], batch.sz[m]);
-      friction += batch.friction[m];
       const Vec3 f(batch.fx[m], batch.fy[m], batch.fz[m]);
       fi -= f;
       *fj += f;
       ti += Vec3(batch.tix[m], batch.tiy[m], batch.tiz[m]);
       *tj += Vec3(batch.tjx[m], batch.tjy[m], batch.tjz[m]);
       if constexpr (Rolling) {
-        rollingLoss += batch.rollingLoss[m];
         rolling[c] = Vec3(batch.mx[m], batch.my[m], batch.mz[m]);
       }
       if constexpr (Twisting) {
-        rollingLoss += batch.twistingLoss[m];
         twisting[c] = batch.mt[m];
       }
-      for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.moment[e][m];
     }
+    for (int e = 0; e < 9; ++e) moment(e / 3, e % 3) += batch.momentTotal[e];
+    friction += batch.frictionTotal;
+    rollingLoss += batch.rollingLossTotal;
   };
 
   batch.r = r;
@@ -739,7 +742,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void Engine::pairLoo
       const double d2 = branch.squaredNorm();
       const double rj = r[j], reach = ri + rj;
       const bool touches = d2 < reach * reach;
-      if (active[c] & static_cast<std::uint8_t>(!touches)) {  // a contact opening: rare, so predicted
+      if (__builtin_expect(active[c] & static_cast<std::uint8_t>(!touches), 0)) {  // a contact opening: rare, so predicted
         shear[c].setZero();
         if constexpr (Rolling) rolling[c].setZero();
         if constexpr (Twisting) twisting[c] = 0;
@@ -750,7 +753,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void Engine::pairLoo
       batch.jj[n] = j;
       batch.bx[n] = branch[0]; batch.by[n] = branch[1]; batch.bz[n] = branch[2]; batch.d2[n] = d2;
       n += touches;
-      if (n == kSize) {
+      if (__builtin_expect(n == kSize, 0)) {
         contacts += static_cast<std::size_t>(n);
         gather(n);
         flush(n);

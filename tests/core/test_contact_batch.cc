@@ -3,7 +3,8 @@
 // (no history), a stored vector along the normal, on the x86-64 baseline and (where the CPU has it) on
 // AVX2 with FMA. The batch fuses products and sums (std::fma), forms the normal with one reciprocal, the
 // length left after a projection as |t|² − (t·n)², reads k_n and the slip compliances as per-candidate
-// constants and combines a pair's torque terms, so it agrees with the one-pair law to a few ulps of each
+// constants, combines a pair's torque terms and sums the stress moment and the dissipations in four
+// lanes, so it agrees with the one-pair law to a few ulps of each
 // quantity's scale (the largest term that enters it, times the rotation's amplification of its
 // rounding), not bit for bit; the two instruction sets agree bit for bit.
 #include <gtest/gtest.h>
@@ -204,11 +205,13 @@ using Evaluate = void (*)(ContactBatch&, int, const CundallStrackConstants&, dou
 
 void baseline(ContactBatch& b, int n, const CundallStrackConstants& law, double dt, const Mat3& l) {
   b.evaluate<true, true>(n, law, dt, l);
+  b.sum<true, true>(n);
 }
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target("arch=x86-64-v3"))) void avx2(ContactBatch& b, int n, const CundallStrackConstants& law, double dt,
                                           const Mat3& l) {
   b.evaluate<true, true>(n, law, dt, l);
+  b.sum<true, true>(n);
 }
 #endif
 
@@ -235,6 +238,8 @@ void expectTheOnePairLaw(Evaluate evaluate) {
     ParticleArrays arrays(n);
     for (int m = 0; m < n; ++m) load(b, arrays, m, pairs[start + m], scene.law);
     evaluate(b, n, scene.law, scene.dt, scene.l);
+    Mat3 moment = Mat3::Zero(), momentScale = Mat3::Zero();
+    double friction = 0, frictionScale = 0, rollingLoss = 0, rollingLossScale = 0;
     for (int m = 0; m < n; ++m) {
       const PairOutput r = reference(pairs[start + m], scene.law, scene.dt, scene.l);
       SCOPED_TRACE("pair " + std::to_string(start + m));
@@ -256,14 +261,23 @@ void expectTheOnePairLaw(Evaluate evaluate) {
       }
       for (const double x : {b.fx[m], b.fy[m], b.fz[m], b.tix[m], b.tjx[m], b.sx[m], b.mx[m], b.friction[m]})
         EXPECT_TRUE(std::isfinite(x));
-      for (int e = 0; e < 9; ++e)
-        EXPECT_TRUE(near(r.moment(e / 3, e % 3), b.moment[e][m], r.momentScale(e / 3, e % 3)));
       noisy += r.illConditioned;
+      moment += r.moment;
+      momentScale += r.momentScale;
+      friction += r.friction;
+      frictionScale += r.frictionScale;
+      rollingLoss += r.rollingLoss + r.twistingLoss;
+      rollingLossScale += r.rollingLossScale + r.twistingLossScale;
       slid += r.friction != 0;
       rolled += r.rollingLoss != 0;
       twisted += r.twistingLoss != 0;
       fresh += pairs[start + m].shear.squaredNorm() == 0;
     }
+    // The batch's sums against the pairs' terms added one by one.
+    for (int e = 0; e < 9; ++e)
+      EXPECT_TRUE(near(moment(e / 3, e % 3), b.momentTotal[e], momentScale(e / 3, e % 3)));
+    EXPECT_TRUE(near(friction, b.frictionTotal, frictionScale));
+    EXPECT_TRUE(near(rollingLoss, b.rollingLossTotal, rollingLossScale));
     start += static_cast<std::size_t>(n);
   }
   std::printf("largest deviation from the one-pair law: %.2f ulps of the quantity's scale\n", worstUlps);
@@ -312,9 +326,11 @@ TEST(ContactBatch, BothInstructionSetsGiveTheSameBits) {
                                &ContactBatch::mx, &ContactBatch::my, &ContactBatch::mz, &ContactBatch::mt,
                                &ContactBatch::friction, &ContactBatch::rollingLoss, &ContactBatch::twistingLoss})
         EXPECT_TRUE(same((a.*field)[m], (b.*field)[m])) << "pair " << start + m;
-      for (int e = 0; e < 9; ++e) EXPECT_TRUE(same(a.moment[e][m], b.moment[e][m])) << "pair " << start + m;
       ++compared;
     }
+    for (int e = 0; e < 9; ++e) EXPECT_TRUE(same(a.momentTotal[e], b.momentTotal[e]));
+    EXPECT_TRUE(same(a.frictionTotal, b.frictionTotal));
+    EXPECT_TRUE(same(a.rollingLossTotal, b.rollingLossTotal));
     start += static_cast<std::size_t>(n);
   }
   EXPECT_EQ(compared, scene.pairs.size());

@@ -349,18 +349,20 @@ TEST(Stability, E0NearTheLoosestReachable) {
   expectCompletedAndClosed(run(c));
 }
 
+// The loosest void ratio a 200-particle sample reaches at σ0 with 30° friction follows its trajectory
+// (0.70–0.72 over the engine's last three builds), so the target lies beyond any of them: e0 = 0.85 is
+// a solid fraction of 0.54, below random loose packing.
 TEST(Stability, E0LooserThanReachableStopsNamingBothVoidRatios) {
-  Case c = named("e0 = 0.72 (looser than reachable)");
-  c.e0 = 0.72;
+  Case c = named("e0 = 0.85 (looser than reachable)");
+  c.e0 = 0.85;
   const Outcome o = run(c);
-  expectDiagnosed(o, ErrorKind::Physical, {"e0 = 0.72", "already at σ0", "raise the initial friction"});
-  // The void ratio it names is the loosest this sample reaches (about 0.70 for 300-odd particles; the
-  // exact value follows the trajectory), below the target.
+  expectDiagnosed(o, ErrorKind::Physical, {"e0 = 0.85", "already at σ0", "raise the initial friction"});
+  // The void ratio it names is the loosest this sample reached, below the target.
   const std::size_t at = o.error.find(": e = ");
   ASSERT_NE(at, std::string::npos) << o.error;
   const double reached = std::stod(o.error.substr(at + 6));
   EXPECT_GT(reached, 0.62);
-  EXPECT_LT(reached, 0.72);
+  EXPECT_LT(reached, 0.85);
 }
 
 }  // namespace
