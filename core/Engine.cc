@@ -21,9 +21,10 @@ namespace sgf {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// The elementwise loops (the batched law, the velocity and position updates) compiled twice, for AVX2 (four
-// doubles per instruction) and for the x86-64 baseline (two), picked at load time by the CPU. Both are
-// the same IEEE operations lane by lane, so the choice changes the speed and never a bit of the result.
+// The hot loops (the pair loop, the batched law, the velocity and position updates) compiled twice, for
+// x86-64-v3 (AVX2, four doubles per instruction, and FMA) and for the x86-64 baseline (two, and
+// libm's exact std::fma), picked at load time by the CPU. Both are the same IEEE operations lane by
+// lane, so the choice changes the speed and never a bit of the result.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SGF_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
@@ -507,7 +508,8 @@ void Engine::computeForces(double dtIncrement) {
 // scene, 20,000 particles or more at the default 10,000 per part, always prefetches).
 constexpr std::int32_t kPrefetchAhead = 16;
 
-// k_n is the same product and quotient as normalStiffness, so the same double the law used to compute.
+// k_n is CundallStrackConstants::normalStiffness of the two springs: the double elasticEnergy() and the
+// one-pair law use too.
 void Engine::refreshPairConstants() {
   const CundallStrackConstants law(law_);
   const std::size_t m = list_.candidates();
@@ -527,7 +529,7 @@ void Engine::refreshPairConstants() {
 
 template <bool Rolling, bool Twisting>
 void Engine::computeForcesWith(double dt) {
-  if (list_.normalStiffness.size() != list_.candidates() || list_.candidates() == 0) refreshPairConstants();
+  if (list_.normalStiffness.size() != list_.candidates()) refreshPairConstants();
   PartSums total;
   if (partStart_.empty()) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3::Zero());
@@ -598,7 +600,6 @@ SGF_BATCH_CLONES void evaluateSliding(ContactBatch& b, int n, const CundallStrac
   b.evaluate<false, false>(n, law, dt, l);
   b.sum<false, false>(n);
 }
-#undef SGF_BATCH_CLONES
 
 template <bool Rolling, bool Twisting>
 void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, double dt, const Mat3& l) {
@@ -615,10 +616,11 @@ void evaluateBatch(ContactBatch& b, int n, const CundallStrackConstants& law, do
 //
 // Three phases per batch of touching pairs: find them (about half the candidates touch, in no pattern
 // a branch predictor could learn, so the append is branch-free) and gather their inputs; evaluate the
-// law over the batch (ContactBatch.h); add the results to the particles in candidate order. The sums
-// run in exactly the order of a one-pair loop, so the trajectory is bit-identical to it.
+// law over the batch and sum its stress moment and dissipations in four fixed lanes (ContactBatch.h);
+// add the forces and torques to the particles in candidate order. Every sum has an order fixed by the
+// list, none by the instruction set (the loop fuses no product: its clones differ in encoding only).
 template <bool Rolling, bool Twisting, bool Partitioned, bool Prefetch>
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
+SGF_BATCH_CLONES void Engine::pairLoop(std::size_t lo, std::size_t hi, double dt, PartSums& sums, Vec3* cutForce, Vec3* cutTorque) {
   const CundallStrackConstants law(law_);
   const auto& shifts = cell_.shifts();
   const Mat3 l = appliedGradient_;
@@ -776,6 +778,8 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void Engine::pairLoo
   sums.rolling = rollingLoss;
   sums.contacts = contacts;
 }
+
+#undef SGF_BATCH_CLONES
 
 template <class Visit>
 void Engine::forEachContact(Visit&& visit) const {

@@ -8,8 +8,8 @@
 # 0.4 %; mean N_U +2.3 / +4.6 / +2.1 % from the paper's time scale, core/README.md §3), the test at
 # c = 0.7, 8.2 cycles per test on average and 70,000 consolidation steps per sample: 6.8e10
 # particle-steps, about 1.9 h on one core, 57 min on 2. Measured, the whole sweep on 2 idle cores
-# (jobs/examples/paper-i-per-csa-report/): 6.74e10 particle-steps, 115 CPU-minutes, 58 min 17 s wall
-# with `mpirun -n 2`. `test.target_inertial_number: 1.0e-3` gives the former default (at 1.23x the
+# (jobs/examples/paper-fma-report/): 6.70e10 particle-steps, 97 CPU-minutes, 48 min 38 s wall with
+# `mpirun -n 2` (58 min 17 s on the engine before: jobs/examples/paper-i-per-csa-report/). `test.target_inertial_number: 1.0e-3` gives the former default (at 1.23x the
 # cost: jobs/examples/paper-report/), `frequency_Hz: 0.0083` the paper's own time scale (about 3x).
 # jobs/examples/paper-small.yaml: the same shape in minutes.
 schema: 1
