@@ -1,7 +1,7 @@
 // The batched contact law (ContactBatch.h) against the one-pair law of CundallStrack.h, written
 // independently here with Eigen: sticking and sliding shear, rolling and twisting springs, fresh contacts
-// (no history), a stored vector along the normal, on the x86-64 baseline and (where the CPU has it) on
-// AVX2 with FMA. The batch fuses products and sums (std::fma), forms the normal with one reciprocal, the
+// (no history), a stored vector along the normal, on the x86-64 baseline and (where the CPU has them) on
+// AVX2 with FMA and on AVX-512. The batch fuses products and sums (std::fma), forms the normal with one reciprocal, the
 // length left after a projection as |t|² − (t·n)², reads k_n and the slip compliances as per-candidate
 // constants, combines a pair's torque terms and sums the stress moment and the dissipations in four
 // lanes, so it agrees with the one-pair law to a few ulps of each
@@ -213,6 +213,11 @@ __attribute__((target("arch=x86-64-v3"))) void avx2(ContactBatch& b, int n, cons
   b.evaluate<true, true>(n, law, dt, l);
   b.sum<true, true>(n);
 }
+__attribute__((target("arch=x86-64-v4"))) void avx512(ContactBatch& b, int n, const CundallStrackConstants& law,
+                                                      double dt, const Mat3& l) {
+  b.evaluate<true, true>(n, law, dt, l);
+  b.sum<true, true>(n);
+}
 #endif
 
 struct Scene {
@@ -296,17 +301,24 @@ TEST(ContactBatch, MatchesTheOnePairLawOnTheBaseline) { expectTheOnePairLaw(base
 
 TEST(ContactBatch, MatchesTheOnePairLawOnAvx2) {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  if (!__builtin_cpu_supports("x86-64-v3")) GTEST_SKIP() << "this CPU has no AVX2";
   expectTheOnePairLaw(avx2);
 #else
   GTEST_SKIP() << "AVX2 clones are built by GCC on x86-64 only";
 #endif
 }
 
-// The engine picks either clone by the CPU it runs on: both must give the same bits.
-TEST(ContactBatch, BothInstructionSetsGiveTheSameBits) {
+TEST(ContactBatch, MatchesTheOnePairLawOnAvx512) {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  if (!__builtin_cpu_supports("x86-64-v4")) GTEST_SKIP() << "this CPU has no AVX-512";
+  expectTheOnePairLaw(avx512);
+#else
+  GTEST_SKIP() << "AVX-512 clones are built by GCC on x86-64 only";
+#endif
+}
+
+// Every field and sum of the batch evaluated by `other` against the baseline's, bit for bit.
+void expectTheBaselineBits(Evaluate other) {
   const Scene scene;
   std::size_t compared = 0;
   for (std::size_t start = 0, batch = 0; start < scene.pairs.size(); ++batch) {
@@ -318,7 +330,7 @@ TEST(ContactBatch, BothInstructionSetsGiveTheSameBits) {
       load(b, arraysB, m, scene.pairs[start + m], scene.law);
     }
     baseline(a, n, scene.law, scene.dt, scene.l);
-    avx2(b, n, scene.law, scene.dt, scene.l);
+    other(b, n, scene.law, scene.dt, scene.l);
     for (int m = 0; m < n; ++m) {
       for (const auto field : {&ContactBatch::fx, &ContactBatch::fy, &ContactBatch::fz, &ContactBatch::tix,
                                &ContactBatch::tiy, &ContactBatch::tiz, &ContactBatch::tjx, &ContactBatch::tjy,
@@ -334,8 +346,24 @@ TEST(ContactBatch, BothInstructionSetsGiveTheSameBits) {
     start += static_cast<std::size_t>(n);
   }
   EXPECT_EQ(compared, scene.pairs.size());
+}
+
+// The engine picks a clone by the CPU it runs on: every clone must give the baseline's bits.
+TEST(ContactBatch, Avx2GivesTheBaselineBits) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  if (!__builtin_cpu_supports("x86-64-v3")) GTEST_SKIP() << "this CPU has no AVX2";
+  expectTheBaselineBits(avx2);
 #else
   GTEST_SKIP() << "AVX2 clones are built by GCC on x86-64 only";
+#endif
+}
+
+TEST(ContactBatch, Avx512GivesTheBaselineBits) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  if (!__builtin_cpu_supports("x86-64-v4")) GTEST_SKIP() << "this CPU has no AVX-512";
+  expectTheBaselineBits(avx512);
+#else
+  GTEST_SKIP() << "AVX-512 clones are built by GCC on x86-64 only";
 #endif
 }
 
