@@ -59,22 +59,36 @@ struct ContactBatch {
 };
 
 namespace batch {
-__attribute__((always_inline)) inline double laneSum(const double* a, int n) {
-  double lane[4] = {0, 0, 0, 0};
-  int m = 0;
-  for (; m + 4 <= n; m += 4)
-    for (int l = 0; l < 4; ++l) lane[l] += a[m + l];
-  for (int l = 0; m < n; ++m, ++l) lane[l] += a[m];
+// Four doubles as one value: GCC's vector extension, so every clone keeps the four lanes in one
+// register (or two) and adds lane to lane, as the sums below are written. (Written as four scalar
+// accumulators, the AVX-512 clone spread them over scalar additions: a fifth of the law's time.)
+// (Passed by reference only: by value, a 32-byte vector changes the ABI without AVX.)
+typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));
+__attribute__((always_inline)) inline void loadLanes(Lanes& v, const double* a) { __builtin_memcpy(&v, a, sizeof v); }
+__attribute__((always_inline)) inline double combine(const Lanes& lane) {
   return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+}
+__attribute__((always_inline)) inline double laneSum(const double* a, int n) {
+  Lanes lane = {0, 0, 0, 0};
+  int m = 0;
+  for (Lanes v; m + 4 <= n; m += 4) {
+    loadLanes(v, a + m);
+    lane += v;
+  }
+  for (int l = 0; m < n; ++m, ++l) lane[l] += a[m];
+  return combine(lane);
 }
 // Σ a·b over the batch, in the lanes of laneSum, each product rounded before it is added.
 __attribute__((always_inline)) inline double laneSumOfProducts(const double* a, const double* b, int n) {
-  double lane[4] = {0, 0, 0, 0};
+  Lanes lane = {0, 0, 0, 0};
   int m = 0;
-  for (; m + 4 <= n; m += 4)
-    for (int l = 0; l < 4; ++l) lane[l] += a[m + l] * b[m + l];
+  for (Lanes u, v; m + 4 <= n; m += 4) {
+    loadLanes(u, a + m);
+    loadLanes(v, b + m);
+    lane += u * v;
+  }
   for (int l = 0; m < n; ++m, ++l) lane[l] += a[m] * b[m];
-  return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+  return combine(lane);
 }
 }  // namespace batch
 

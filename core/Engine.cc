@@ -42,24 +42,31 @@ double* flat(std::vector<Vec3>& a, std::size_t i) { return reinterpret_cast<doub
 SGF_BATCH_CLONES double dampedUpdate(double* __restrict vel, const double* __restrict f,
                                      const double* __restrict invM, std::size_t n, double lambda, double dt) {
   const double halfDt = 0.5 * dt;
-  double work[4] = {0, 0, 0, 0};
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4)
-    for (std::size_t l = 0; l < 4; ++l) {
-      const double v0 = vel[k + l], fk = f[k + l], im = invM[k + l];
+  // Blocks of components: the update (no sum in it, so every clone vectorises it at full width), then
+  // the block's work terms added to the four lanes, component k to lane k mod 4 in order.
+  constexpr std::size_t kBlock = 256;
+  double term[kBlock];
+  batch::Lanes work = {0, 0, 0, 0};
+  for (std::size_t start = 0; start < n; start += kBlock) {
+    const std::size_t size = n - start < kBlock ? n - start : kBlock;
+    double* __restrict vb = vel + start;
+    const double* __restrict fb = f + start;
+    const double* __restrict mb = invM + start;
+    for (std::size_t k = 0; k < size; ++k) {
+      const double v0 = vb[k], fk = fb[k], im = mb[k];
       const double fd = -std::copysign(lambda * std::abs(fk), std::fma(halfDt * fk, im, v0));
       const double next = std::fma(dt * (fk + fd), im, v0);
-      work[l] -= fd * (v0 + next);
-      vel[k + l] = next;
+      term[k] = fd * (v0 + next);
+      vb[k] = next;
     }
-  for (; k < n; ++k) {
-    const double v0 = vel[k], fk = f[k], im = invM[k];
-    const double fd = -std::copysign(lambda * std::abs(fk), std::fma(halfDt * fk, im, v0));
-    const double next = std::fma(dt * (fk + fd), im, v0);
-    work[0] -= fd * (v0 + next);
-    vel[k] = next;
+    std::size_t k = 0;
+    for (batch::Lanes t; k + 4 <= size; k += 4) {
+      batch::loadLanes(t, term + k);
+      work -= t;
+    }
+    for (; k < size; ++k) work[0] -= term[k];  // the tail (n mod 4 components) all in lane 0, as before
   }
-  return ((work[0] + work[1]) + (work[2] + work[3])) * halfDt;
+  return batch::combine(work) * halfDt;
 }
 
 // The position update in a cell whose H is diagonal (every triaxial test and isotropic compression):
