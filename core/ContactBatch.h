@@ -10,9 +10,9 @@
 // vector, and the pair's k_n and the compliances of its slip losses are per-candidate constants (the
 // engine refreshes them after each list build), so a pair costs 5 divisions and 5 square roots.
 // Every operation is explicit and the caps are selects of values computed either way, so each lane is
-// the same IEEE arithmetic on any instruction set (the AVX2 + FMA clone and the x86-64 baseline, whose
-// std::fma is libm's exact one): tests/core/test_contact_batch.cc checks the two bit for bit, and both
-// against the one-pair law of CundallStrack.h to a few ulps.
+// the same IEEE arithmetic on any instruction set (the AVX-512 and AVX2 + FMA clones and the x86-64
+// baseline, whose std::fma is libm's exact one): tests/core/test_contact_batch.cc checks them bit for
+// bit, and each against the one-pair law of CundallStrack.h to a few ulps.
 // The engine writes the geometry, the pair constants and the histories into the batch, points it at its
 // particle arrays (the law reads radii and velocities from them by index: copying them into the batch
 // cost more than the law's own arithmetic), calls evaluate(), and adds the outputs to the particles in
@@ -104,8 +104,8 @@ __attribute__((always_inline)) inline void ContactBatch::sum(int n) {
 }
 
 namespace batch {
-// a·b + c rounded once: one instruction in the AVX2 + FMA clone, libm's exact fma on the baseline, so
-// both give the same bits.
+// a·b + c rounded once: one instruction in the AVX-512 and AVX2 + FMA clones, libm's exact fma on the
+// baseline, so all give the same bits.
 __attribute__((always_inline)) inline double mulAdd(double a, double b, double c) { return std::fma(a, b, c); }
 // a·b, summed as ((a_x·b_x + a_y·b_y) + a_z·b_z) with one rounding per FMA.
 __attribute__((always_inline)) inline double dot(double ax, double ay, double az, double bx, double by, double bz) {

@@ -158,6 +158,7 @@ CostEstimate estimate(const CampaignSpec& spec, bool eachPoint) {
       static_cast<double>(plan.samples) * plan.particles * typicalSteps + plan.consolidationParticleSteps;
   plan.particleStepsUpper = perCycle * plan.maxCycles + plan.consolidationParticleSteps;
   const double rate = particleStepsPerCoreSecondAt(plan.particles);
+  plan.ratePerCore = rate;
   plan.coreSecondsTypical = plan.particleStepsTypical / rate;
   plan.coreSecondsUpper = plan.particleStepsUpper / rate;
 
@@ -193,6 +194,14 @@ CostEstimate estimate(const CampaignSpec& spec, bool eachPoint) {
 }  // namespace
 
 CostEstimate estimateCost(const CampaignSpec& spec) { return estimate(spec, true); }
+
+void priceAtRate(CostEstimate& plan, double rateAt3000) {
+  const double factor = rateAt3000 / kParticleStepsPerCoreSecond;
+  plan.coreSecondsTypical /= factor;
+  plan.coreSecondsUpper /= factor;
+  plan.ratePerCore *= factor;
+  plan.givenRate = rateAt3000;
+}
 
 // ---- `check`'s samples line, one per campaign type (their rows in io/Campaign.cc) ---------------------
 
@@ -400,8 +409,10 @@ std::string checkText(const CampaignSpec& spec, const CostEstimate& plan, StoreS
     << " particle-steps, about " << duration(plan.coreSecondsUpper) << " on one core";
   if (ranks > 1) o << ", " << duration(plan.coreSecondsUpper / ranks) << " on " << ranks << " ranks";
   o << "\n";
-  o << "                 (at " << num(particleStepsPerCoreSecondAt(plan.particles)) << " particle-steps/s per core at this size, measured; "
-    << "consolidation included, " << count(plan.consolidationSteps) << " steps per sample)\n";
+  o << "                 (at " << num(plan.ratePerCore) << " particle-steps/s per core at this size, "
+    << (plan.givenRate > 0 ? "from --rate " + num(plan.givenRate) + " at 3000 particles"
+                           : std::string("measured on the reference machine; --rate prices at yours"))
+    << "; consolidation included, " << count(plan.consolidationSteps) << " steps per sample)\n";
   return o.str();
 }
 
@@ -557,7 +568,8 @@ std::string checkJson(const CampaignSpec& spec, const CostEstimate& plan, StoreS
                {"max_cycles", plan.maxCycles},
                {"particle_steps_typical", plan.particleStepsTypical},
                {"particle_steps_upper", plan.particleStepsUpper},
-               {"particle_steps_per_core_second", particleStepsPerCoreSecondAt(plan.particles)},
+               {"particle_steps_per_core_second", plan.ratePerCore},
+               {"rate_given_at_3000", plan.givenRate > 0 ? nlohmann::json(plan.givenRate) : nlohmann::json()},
                {"core_seconds_typical", plan.coreSecondsTypical},
                {"core_seconds_upper", plan.coreSecondsUpper},
                {"consolidation_included", true},

@@ -23,10 +23,14 @@
 
 namespace sgf {
 
-// Per CPU-second of a dedicated core, consolidation and I/O included: 1.02e7 measured over a 40-sample
-// fraction of the paper's sweep on 2 idle cores (jobs/examples/paper-idle-report/: its 120 tests the
-// whole sweep's to every digit). A machine shared with other work gives less: 8.17e6 over the whole
-// sweep run beside builds (jobs/examples/paper-report/).
+// Per CPU-second of a dedicated core, consolidation and I/O included, on the reference machine (the
+// 2-vCPU machine of the sessions up to 12): 1.02e7 measured over a 40-sample fraction of the paper's
+// sweep on 2 idle cores (jobs/examples/paper-idle-report/: its 120 tests the whole sweep's to every
+// digit), 1.16e7 with the session-12 engine (jobs/examples/paper-fma-report/). A machine shared with
+// other work gives less: 8.17e6 over the whole sweep run beside builds (jobs/examples/paper-report/).
+// Another machine differs more: an AVX-512 one ran the sweep at 2.0e7 (jobs/examples/paper-avx512-
+// report/), so `check --rate` (priceAtRate) prices at a machine's own bench rate at 3000 particles,
+// which came within 11 % of that run.
 inline constexpr double kParticleStepsPerCoreSecond = 1.0e7;
 /// The rate at N particles per sample: kParticleStepsPerCoreSecond up to 8000 particles, where a
 /// sample's arrays stay in the L2 cache, then the bench's rate against its own at 3000 (one core,
@@ -68,6 +72,10 @@ struct CostEstimate {
   double consolidationParticleSteps = 0;  // of every sample together
   double particleStepsTypical = 0, particleStepsUpper = 0;  // consolidation included
   double coreSecondsTypical = 0, coreSecondsUpper = 0;
+  // The rate the core-seconds are priced at, per core at this size, and the machine's own rate at
+  // 3000 particles when `check --rate` gave one (0: the reference machine's kParticleStepsPerCoreSecond).
+  double ratePerCore = 0;
+  double givenRate = 0;
 
   int parts = 1;                    // METIS parts of each sample (numerics.particles_per_part)
   int threadsPerTask = 1;           // threads each task runs on in this process (1 for one part)
@@ -76,6 +84,10 @@ struct CostEstimate {
 };
 
 CostEstimate estimateCost(const CampaignSpec& spec);
+/// The plan priced at another machine's rate: `rateAt3000` particle-steps per CPU-second of one core at
+/// 3000 particles (what `sgf-mc bench dem` prints as particle_steps_per_cpu_s), in place of
+/// kParticleStepsPerCoreSecond; the size table's ratios still apply. The particle-steps do not change.
+void priceAtRate(CostEstimate& plan, double rateAt3000);
 
 /// `check`'s line counting a campaign's samples, one function per campaign type (named by its row in
 /// io/Campaign.cc).

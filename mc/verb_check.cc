@@ -30,6 +30,7 @@ Action addCheckVerb(CLI::App& app) {
     std::string file, output, packing, packingFormat;
     bool json = false;
     int layoutCores = 0;
+    double rate = 0;
   };
   auto* check =
       app.add_subcommand("check", "Validate a campaign file and print its plan; runs nothing, writes nothing");
@@ -40,6 +41,11 @@ Action addCheckVerb(CLI::App& app) {
   check->add_option("--packing-format", o->packingFormat, "format of --packing: auto (by content), sgf, yade or lammps")
       ->check(CLI::IsMember({"auto", "sgf", "yade", "lammps"}));
   check->add_flag("--json", o->json, "print the plan, the resolved spec (SI units) and the cost as JSON");
+  check->add_option("--rate", o->rate,
+                    "price the cost at this machine's rate: particle-steps per CPU-second of one core at 3000 "
+                    "particles, as `sgf-mc bench dem --particles 3000` prints it (particle_steps_per_cpu_s); "
+                    "default the reference machine's 1e7")
+      ->check(CLI::Range(1.0e3, 1.0e10));
   check->add_option("--layout", o->layoutCores,
                     "print only 'RANKS THREADS' for this many cores: how the job scripts split them between farm "
                     "ranks and threads per task")
@@ -49,7 +55,8 @@ Action addCheckVerb(CLI::App& app) {
     load.packingOverride = o->packing;
     load.packingFormatOverride = o->packingFormat;
     const CampaignSpec spec = loadCampaign(o->file, load);
-    const CostEstimate plan = estimateCost(spec);
+    CostEstimate plan = estimateCost(spec);
+    if (o->rate > 0) priceAtRate(plan, o->rate);
     if (o->layoutCores > 0) {
       // The farm is perfectly parallel while there are tasks for every core; threads (less than
       // perfectly parallel) only take the cores that tasks cannot use.

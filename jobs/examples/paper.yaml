@@ -7,9 +7,12 @@
 # Cost (`sgf-mc check`): each CSA time-scaled on its own (the default: I = 2e-3 at 0.1 and 0.2 %, 1e-3 at
 # 0.4 %; mean N_U +2.3 / +4.6 / +2.1 % from the paper's time scale, core/README.md §3), the test at
 # c = 0.7, 8.2 cycles per test on average and 70,000 consolidation steps per sample: 6.8e10
-# particle-steps, about 1.9 h on one core, 57 min on 2. Measured, the whole sweep on 2 idle cores
-# (jobs/examples/paper-fma-report/): 6.70e10 particle-steps, 97 CPU-minutes, 48 min 38 s wall with
-# `mpirun -n 2` (58 min 17 s on the engine before: jobs/examples/paper-i-per-csa-report/). `test.target_inertial_number: 1.0e-3` gives the former default (at 1.23x the
+# particle-steps, about 1.9 h on one core, 57 min on 2 at the reference machine's 1e7 per core-second
+# (`check --rate R` prices at your machine's `bench dem --particles 3000` rate). Measured, the whole
+# sweep with `mpirun -n 2` (6.70e10 particle-steps): 28 min 21 s on 2 cores of an AVX-512 machine
+# (jobs/examples/paper-avx512-report/, 56 CPU-minutes), 48 min 38 s on the reference machine's 2 idle
+# cores (jobs/examples/paper-fma-report/, the same results; 58 min 17 s on the engine before:
+# jobs/examples/paper-i-per-csa-report/). `test.target_inertial_number: 1.0e-3` gives the former default (at 1.23x the
 # cost: jobs/examples/paper-report/), `frequency_Hz: 0.0083` the paper's own time scale (about 3x).
 # jobs/examples/paper-small.yaml: the same shape in minutes.
 schema: 1

@@ -466,6 +466,18 @@ TEST(GoodInput, CheckPrintsThePlanAndWritesNothing) {
   EXPECT_EQ(j.code, 0) << j.err;
   EXPECT_NE(j.out.find("\"tests\": 24"), std::string::npos) << j.out;
   EXPECT_NE(j.out.find("\"store_state\": \"absent\""), std::string::npos) << j.out;
+  EXPECT_NE(r.out.find("measured on the reference machine; --rate prices at yours"), std::string::npos) << r.out;
+
+  // Priced at this machine's rate: the line says where the rate came from; out of range is refused.
+  const test::RunResult priced = test::run(dir.path(), "check campaign.yaml --rate 2e7");
+  EXPECT_EQ(priced.code, 0) << priced.err;
+  EXPECT_NE(priced.out.find("(at 2e7 particle-steps/s per core at this size, from --rate 2e7 at 3000 particles"),
+            std::string::npos)
+      << priced.out;
+  const test::RunResult bad = test::run(dir.path(), "check campaign.yaml --rate 0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--rate"), std::string::npos) << bad.err;
+  EXPECT_EQ(test::snapshot(dir.path()), before);
 }
 
 TEST(GoodInput, CheckDescribesAnImportedPackingWithoutRunning) {

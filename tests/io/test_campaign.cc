@@ -607,6 +607,21 @@ TEST(CostEstimate, LargeSamplesCostTheirOwnSizesRate) {
               1e-9 * big.coreSecondsTypical);
 }
 
+// `check --rate`: the same particle-steps at another machine's rate, the size table still applied.
+TEST(CostEstimate, PricedAtAGivenRateScalesTheCoreSecondsOnly) {
+  TempDir dir;
+  const CostEstimate reference = estimateCost(load(dir, "schema: 1\nsample: {cov: [0], realizations: 2, particles: 100000}\n"));
+  CostEstimate faster = reference;
+  priceAtRate(faster, 2.5e7);
+  EXPECT_DOUBLE_EQ(faster.particleStepsTypical, reference.particleStepsTypical);
+  EXPECT_DOUBLE_EQ(faster.particleStepsUpper, reference.particleStepsUpper);
+  EXPECT_NEAR(faster.coreSecondsTypical, reference.coreSecondsTypical / 2.5, 1e-12 * reference.coreSecondsTypical);
+  EXPECT_NEAR(faster.coreSecondsUpper, reference.coreSecondsUpper / 2.5, 1e-12 * reference.coreSecondsUpper);
+  EXPECT_NEAR(faster.ratePerCore, 0.71 * 2.5e7, 1e-9 * faster.ratePerCore);  // 100,000 particles: 0.71 of the rate at 3000
+  EXPECT_EQ(faster.givenRate, 2.5e7);
+  EXPECT_EQ(reference.givenRate, 0);
+}
+
 TEST(Campaign, ReferenceExampleIsValid) {
   const std::string readme = test::readText(SGF_SOURCE_DIR "/io/campaign-reference.md");
   const std::size_t section = readme.find("<!-- campaign-reference -->");
