@@ -25,7 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 // times, for x86-64-v4 (AVX-512, eight doubles per instruction), x86-64-v3 (AVX2, four, and FMA) and
 // the x86-64 baseline (two, and libm's exact std::fma), picked at load time by the CPU. All are the same
 // IEEE operations lane by lane, so the choice changes the speed and never a bit of the result (the
-// AVX-512 clone ran the 3000-particle bench 1.06× faster than the AVX2 one, tests/bench/README.md).
+// AVX-512 clone ran the 3000-particle bench 1.07× faster than the AVX2 one, tests/bench/README.md).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SGF_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
