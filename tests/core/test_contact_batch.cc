@@ -1,8 +1,8 @@
 // The batched contact law (ContactBatch.h) against the one-pair law of CundallStrack.h, written
 // independently here with Eigen: sticking and sliding shear, rolling and twisting springs, fresh contacts
 // (no history), a stored vector along the normal, on the x86-64 baseline and (where the CPU has them) on
-// AVX2 with FMA and on AVX-512. The batch fuses products and sums (std::fma), forms the normal with one reciprocal, the
-// length left after a projection as |t|² − (t·n)², reads k_n and the slip compliances as per-candidate
+// AVX2 with FMA and on AVX-512. The batch fuses products and sums (std::fma), forms the normal with one
+// reciprocal, the length left after a projection as |t|² − (t·n)², reads k_n and the slip compliances as per-candidate
 // constants, combines a pair's torque terms and sums the stress moment and the dissipations in four
 // lanes, so it agrees with the one-pair law to a few ulps of each
 // quantity's scale (the largest term that enters it, times the rotation's amplification of its
