@@ -8,6 +8,7 @@
 #include <map>
 
 #include "Error.h"
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -16,6 +17,7 @@ namespace {
 // Points stay this far inside [0, 1]: a bound is a valid value, but a finite-difference step from it
 // must have somewhere to go.
 constexpr double kEdge = 1e-3;
+constexpr double kLn10 = 2.302585092994045684;  // 10^x as exp(x·ln 10): the damping must not depend on libm
 
 SimplexSettings simplexSettings(const GaussNewtonSettings& s, std::size_t n) {
   SimplexSettings out;
@@ -56,7 +58,7 @@ std::vector<double> GaussNewtonCalibration::toPhysical(const std::vector<double>
   for (std::size_t i = 0; i < v.size(); ++i) {
     const CalibrationParameter& p = ps[i];
     const double t = std::clamp(z.at(i), 0.0, 1.0);
-    const double x = p.logScale ? std::exp(std::log(p.lo) + t * (std::log(p.hi) - std::log(p.lo))) : p.lo + t * (p.hi - p.lo);
+    const double x = p.logScale ? portable::exp(portable::log(p.lo) + t * (portable::log(p.hi) - portable::log(p.lo))) : p.lo + t * (p.hi - p.lo);
     v[i] = std::clamp(x, p.lo, p.hi);
   }
   return v;
@@ -68,7 +70,7 @@ std::vector<double> GaussNewtonCalibration::toNormalised(const std::vector<doubl
   for (std::size_t i = 0; i < z.size(); ++i) {
     const CalibrationParameter& p = ps[i];
     const double v = values.at(i);
-    z[i] = p.logScale ? (std::log(v) - std::log(p.lo)) / (std::log(p.hi) - std::log(p.lo)) : (v - p.lo) / (p.hi - p.lo);
+    z[i] = p.logScale ? (portable::log(v) - portable::log(p.lo)) / (portable::log(p.hi) - portable::log(p.lo)) : (v - p.lo) / (p.hi - p.lo);
   }
   return z;
 }
@@ -86,7 +88,7 @@ std::vector<double> GaussNewtonCalibration::residuals(const PointResult& result)
     const bool usable = x.outcome == TestOutcome::Liquefied ||
                         (x.outcome == TestOutcome::Censored && settings_.censored == CensoredPolicy::AsCap);
     if (t.weight > 0) {
-      const double d = std::log(x.cycles) - std::log(t.cycles);
+      const double d = portable::log(x.cycles) - portable::log(t.cycles);
       r.push_back(usable && x.cycles > 0 && std::isfinite(d) ? std::sqrt(t.weight) * d : std::sqrt(t.weight * penalty));
     }
     if (t.csrWeight > 0) {
@@ -203,9 +205,9 @@ CalibrationResult GaussNewtonCalibration::run(const Evaluator& evaluate, Evaluat
         double lo = -12, hi = 12;  // log10 λ
         for (int k = 0; k < 60; ++k) {
           const double mid = 0.5 * (lo + hi);
-          (stepFor(std::pow(10.0, mid)).norm() > radius ? lo : hi) = mid;
+          (stepFor(portable::exp(mid * kLn10)).norm() > radius ? lo : hi) = mid;
         }
-        s = stepFor(std::pow(10.0, hi));
+        s = stepFor(portable::exp(hi * kLn10));
       }
       const Eigen::VectorXd trial = (centre.z + s).cwiseMax(kEdge).cwiseMin(1 - kEdge);
       s = trial - centre.z;

@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "Error.h"
+#include "PortableMath.h"
 #include "RandomStream.h"
 
 namespace sgf {
@@ -265,7 +266,7 @@ double MorrisDesign::scale(int i, double u) const {
   const MorrisParameter& par = parameters_.at(i);
   if (u <= 0) return par.lo;  // the ends of the range exactly, whatever the rounding of the scale
   if (u >= 1) return par.hi;
-  const double v = par.logScale ? std::exp(std::log(par.lo) + u * (std::log(par.hi) - std::log(par.lo)))
+  const double v = par.logScale ? portable::exp(portable::log(par.lo) + u * (portable::log(par.hi) - portable::log(par.lo)))
                                 : par.lo + u * (par.hi - par.lo);
   return std::clamp(v, par.lo, par.hi);
 }

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "Error.h"
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -24,16 +25,16 @@ std::vector<std::uint64_t> key(const std::vector<double>& v) {
 }
 
 double logistic(double u) {
-  if (u >= 0) return 1 / (1 + std::exp(-u));
-  const double e = std::exp(u);
+  if (u >= 0) return 1 / (1 + portable::exp(-u));
+  const double e = portable::exp(u);
   return e / (1 + e);
 }
 
-double logit(double t) { return std::log(t / (1 - t)); }
+double logit(double t) { return portable::log(t / (1 - t)); }
 
 // Normalised position t ∈ [0, 1] of a physical value in its (linear or logarithmic) range.
 double normalised(const CalibrationParameter& p, double v) {
-  return p.logScale ? (std::log(v) - std::log(p.lo)) / (std::log(p.hi) - std::log(p.lo)) : (v - p.lo) / (p.hi - p.lo);
+  return p.logScale ? (portable::log(v) - portable::log(p.lo)) / (portable::log(p.hi) - portable::log(p.lo)) : (v - p.lo) / (p.hi - p.lo);
 }
 
 struct GslHandlerOff {  // GSL reports errors by return code here, never by abort()
@@ -179,7 +180,7 @@ std::vector<double> SimplexCalibration::toPhysical(const std::vector<double>& u)
       v[i] = t <= 0 ? p.lo : p.hi;
       continue;
     }
-    const double x = p.logScale ? std::exp(std::log(p.lo) + t * (std::log(p.hi) - std::log(p.lo))) : p.lo + t * (p.hi - p.lo);
+    const double x = p.logScale ? portable::exp(portable::log(p.lo) + t * (portable::log(p.hi) - portable::log(p.lo))) : p.lo + t * (p.hi - p.lo);
     v[i] = std::clamp(x, p.lo, p.hi);
   }
   return v;
@@ -215,7 +216,7 @@ double SimplexCalibration::objective(const PointResult& result, std::vector<doub
                         (r.outcome == TestOutcome::Censored && settings_.censored == CensoredPolicy::AsCap);
     double term = 0;
     if (t.weight > 0) {
-      const double d = std::log(r.cycles) - std::log(t.cycles);
+      const double d = portable::log(r.cycles) - portable::log(t.cycles);
       term += usable && r.cycles > 0 && std::isfinite(d) ? t.weight * d * d : t.weight * penalty;
     }
     if (t.csrWeight > 0) {

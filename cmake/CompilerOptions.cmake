@@ -3,9 +3,10 @@
 # an FMA on its own (-ffp-contract=off: it would do so on an instruction set that has FMA and not on one
 # that lacks it) and never reassociates (-ffast-math). The engine's hot loops fuse where their source
 # says std::fma, which rounds once everywhere: an instruction in their AVX-512 and AVX2 + FMA clones,
-# libm's exact fma on the x86-64 baseline, so all three clones give the same bits (core/ContactBatch.h). No errno from
-# sqrt and no trapping floating point change no value; they let the batched contact law vectorise
-# (sqrt becomes one instruction; the caps' selects may evaluate both sides).
+# libm's exact fma on the x86-64 baseline, so all three clones give the same bits (core/ContactBatch.h). The
+# elementary functions (sin, exp, log, ...) come from core/PortableMath.h, not from libm, whose variants glibc
+# picks by the CPU. No errno from sqrt and no trapping floating point change no value; they let the batched
+# contact law vectorise (sqrt becomes one instruction; the caps' selects may evaluate both sides).
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -8,6 +8,7 @@ add_library(sgf_core STATIC
   IsotropicCompression.cc
   Partition.cc
   PeriodicCell.cc
+  PortableMath.cc
   RandomPacking.cc
   RealizationResult.cc
   RecordSchema.cc

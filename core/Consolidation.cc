@@ -7,6 +7,7 @@
 
 #include "Error.h"
 #include "IsotropicCompression.h"
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -154,7 +155,7 @@ ConsolidationResult consolidate(Engine& engine, const ContactParams& calibrated,
   while (engine.voidRatio() > o.targetVoidRatio) {
     if (mu == 0) outOfReach(o, engine.voidRatio(), "at zero friction: the target is denser than this sample gets");
     mu = o.frictionStepDeg > 0 ? mu - o.frictionStepDeg
-                               : std::atan(o.frictionFactor * std::tan(mu * M_PI / 180)) * 180 / M_PI;
+                               : portable::atan(o.frictionFactor * portable::tan(mu * M_PI / 180)) * 180 / M_PI;
     if (mu < o.minFrictionDeg) mu = 0;
     law.frictionDeg = mu;
     engine.setContactParams(law);

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "PortableMath.h"
 #include "Vec.h"
 
 namespace sgf {
@@ -76,7 +77,7 @@ struct CundallStrackConstants {
   explicit CundallStrackConstants(const ContactParams& p)
       : stiffnessFactor(p.combination == StiffnessCombination::Series ? 1.0 : 2.0),
         shearRatio(p.shearRatio),
-        tanFriction(std::tan(p.frictionDeg * M_PI / 180.0)),
+        tanFriction(portable::tan(p.frictionDeg * M_PI / 180.0)),
         alphaR(p.alphaR), etaR(p.etaR), alphaTw(p.alphaTw), etaTw(p.etaTw) {}
 
   double normalStiffness(double ki, double kj) const { return stiffnessFactor * ki * kj / (ki + kj); }

@@ -7,6 +7,7 @@
 
 #include "BinaryStream.h"
 #include "Error.h"
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -161,13 +162,13 @@ void CyclicTriaxialTest::stepOnce() {
   const double t = engine_.time() - t0_;
   double rate;  // ε̇_zz, compression positive
   if (stress) {
-    const double target = o_.csr * o_.sigma0 * std::sin(omega * (t + dt));
+    const double target = o_.csr * o_.sigma0 * portable::sin(omega * (t + dt));
     const double error = target - engine_.deviatorStress();
     rate = std::clamp(o_.servoGain * error / std::max(stiffness_, 1.0) / dt, -o_.maxStrainRate, o_.maxStrainRate);
   } else {
-    rate = o_.csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;
+    rate = o_.csa * (portable::sin(omega * (t + dt)) - portable::sin(omega * t)) / dt;
   }
-  strain_ = stress ? strain_ + rate * dt : o_.csa * std::sin(omega * (t + dt));
+  strain_ = stress ? strain_ + rate * dt : o_.csa * portable::sin(omega * (t + dt));
   Mat3 l = Mat3::Zero();
   l(2, 2) = -rate;
   l(0, 0) = l(1, 1) = 0.5 * rate;

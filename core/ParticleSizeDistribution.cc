@@ -1,13 +1,12 @@
 #include "ParticleSizeDistribution.h"
 
-#include <gsl/gsl_randist.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "Error.h"
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -50,7 +49,7 @@ double ParticleSizeDistribution::percentFinerAt(double d) const {
   if (d < sizes_.front()) return 0;
   if (d >= sizes_.back()) return 100;
   const std::size_t i = static_cast<std::size_t>(std::upper_bound(sizes_.begin(), sizes_.end(), d) - sizes_.begin());
-  const double f = std::log(d / sizes_[i - 1]) / std::log(sizes_[i] / sizes_[i - 1]);
+  const double f = portable::log(d / sizes_[i - 1]) / portable::log(sizes_[i] / sizes_[i - 1]);
   return percentFiner_[i - 1] + f * (percentFiner_[i] - percentFiner_[i - 1]);
 }
 
@@ -61,7 +60,7 @@ double ParticleSizeDistribution::sizeAtPercent(double x) const {
   const std::size_t i = static_cast<std::size_t>(
       std::lower_bound(percentFiner_.begin(), percentFiner_.end(), x) - percentFiner_.begin());
   const double f = (x - percentFiner_[i - 1]) / (percentFiner_[i] - percentFiner_[i - 1]);
-  return sizes_[i - 1] * std::exp(f * std::log(sizes_[i] / sizes_[i - 1]));
+  return sizes_[i - 1] * portable::exp(f * portable::log(sizes_[i] / sizes_[i - 1]));
 }
 
 ParticleSizeDistribution ParticleSizeDistribution::numberBased() const {
@@ -70,7 +69,7 @@ ParticleSizeDistribution ParticleSizeDistribution::numberBased() const {
   cumulative[0] = percentFiner_[0] / (sizes_[0] * sizes_[0] * sizes_[0]);
   for (std::size_t i = 1; i < sizes_.size(); ++i) {
     const double lo = sizes_[i - 1], hi = sizes_[i];
-    const double m = (percentFiner_[i] - percentFiner_[i - 1]) / std::log(hi / lo);
+    const double m = (percentFiner_[i] - percentFiner_[i - 1]) / portable::log(hi / lo);
     cumulative[i] = cumulative[i - 1] + m * (1 / (lo * lo * lo) - 1 / (hi * hi * hi)) / 3;
   }
   const double total = cumulative.back();
@@ -90,7 +89,7 @@ PerturbedPsd perturb(const ParticleSizeDistribution& target, const std::vector<d
                " must be finite and >= 0");
 
   std::vector<double> w(n), raw(n), p(n);
-  for (std::size_t i = 0; i < n; ++i) w[i] = gsl_ran_ugaussian(rng.get());
+  for (std::size_t i = 0; i < n; ++i) w[i] = rng.standardNormal();
   PsdRepairs repairs;
   const std::vector<double>& base = target.percentFiner();
   double runningMax = 0;

@@ -44,7 +44,8 @@ std::uint32_t mortonKey(const Vec3& s) {
 
 std::uint32_t localityKey(const Vec3& s, std::size_t n) {
   if (n < kLargeSceneParticles) return mortonKey(s);
-  const auto m = static_cast<std::uint32_t>(std::floor(std::cbrt(static_cast<double>(n))));
+  std::uint32_t m = 1;  // ⌊∛n⌋, in integers
+  while (std::uint64_t{m + 1} * (m + 1) * (m + 1) <= n) ++m;
   std::uint32_t c[3];
   for (int k = 0; k < 3; ++k) {
     const double u = s[k] - std::floor(s[k]);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "Error.h"
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -25,13 +26,17 @@ Mat3 matrixExponential(const Mat3& a) {
                         a(2, 1) == 0;
   if (diagonal) {
     Mat3 e = Mat3::Zero();
-    for (int k = 0; k < 3; ++k) e(k, k) = std::exp(a(k, k));
+    for (int k = 0; k < 3; ++k) e(k, k) = portable::exp(a(k, k));
     return e;
   }
   const double norm = a.cwiseAbs().rowwise().sum().maxCoeff();
   int squarings = 0;
-  if (norm > 0.5) squarings = static_cast<int>(std::ceil(std::log2(norm / 0.5)));
-  const Mat3 b = a / std::ldexp(1.0, squarings);
+  double scale = 1;  // 2^squarings ≥ norm/0.5, counted exactly rather than through libm's log2
+  for (double n = norm; n > 0.5; n *= 0.5) {
+    ++squarings;
+    scale *= 2;
+  }
+  const Mat3 b = a / scale;
   Mat3 term = Mat3::Identity(), sum = Mat3::Identity();
   for (int k = 1; k <= 18; ++k) {  // |b| ≤ 0.5: 0.5^18/18! is far below round-off
     term = term * b / k;

@@ -1,6 +1,9 @@
 #include "RandomStream.h"
 
+#include <cmath>
 #include <cstring>
+
+#include "PortableMath.h"
 
 namespace sgf {
 
@@ -35,6 +38,16 @@ RandomStream::RandomStream(std::uint64_t seed) : rng_(gsl_rng_alloc(gsl_rng_mt19
   // mt19937 in GSL takes an unsigned long seed; 0 selects GSL's default, so fold the 64 bits to non-zero.
   unsigned long s = static_cast<unsigned long>(seed ^ (seed >> 32));
   gsl_rng_set(rng_.get(), s == 0 ? 1 : s);
+}
+
+double RandomStream::standardNormal() const {
+  double x, y, r2;
+  do {
+    x = -1 + 2 * gsl_rng_uniform_pos(rng_.get());
+    y = -1 + 2 * gsl_rng_uniform_pos(rng_.get());
+    r2 = x * x + y * y;
+  } while (r2 > 1.0 || r2 == 0);
+  return y * std::sqrt(-2.0 * portable::log(r2) / r2);
 }
 
 }  // namespace sgf

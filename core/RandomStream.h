@@ -31,6 +31,10 @@ public:
       : RandomStream(streamSeed(campaignSeed, name, covValue, realization)) {}
   gsl_rng* get() const { return rng_.get(); }
   double uniform() const { return gsl_rng_uniform(rng_.get()); }  // [0, 1)
+  /// A standard normal deviate by the polar (Marsaglia) method. It takes the uniforms GSL's
+  /// gsl_ran_ugaussian takes, two per try, so the stream is GSL's except for the last bit of a log;
+  /// the log is portable::log, so the draw is the same on every CPU (core/PortableMath.h).
+  double standardNormal() const;
 
 private:
   struct Free {

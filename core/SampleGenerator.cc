@@ -6,6 +6,7 @@
 #include <string>
 
 #include "Error.h"
+#include "PortableMath.h"
 #include "RandomPacking.h"
 
 namespace sgf {
@@ -101,7 +102,7 @@ SampleGenerator::SampleGenerator(ParticleSizeDistribution psd, SampleSpec spec)
   cumulativeWeight_[0] = sum;
   for (std::size_t i = 1; i < d.size(); ++i) {
     const double dp = p[i] - p[i - 1];
-    sum += byMass ? dp * (1 / cube(d[i - 1]) - 1 / cube(d[i])) / (3 * std::log(d[i] / d[i - 1])) : dp;
+    sum += byMass ? dp * (1 / cube(d[i - 1]) - 1 / cube(d[i])) / (3 * portable::log(d[i] / d[i - 1])) : dp;
     cumulativeWeight_[i] = sum;
   }
 }
@@ -117,9 +118,9 @@ double SampleGenerator::drawDiameter(const RandomStream& rng) const {
   const std::vector<double>& d = psd_.sizes();
   if (i == 0) return d[0];
   const double lo = d[i - 1], hi = d[i];
-  if (spec_.drawBy == SizeBasis::Number) return lo * std::exp(v * std::log(hi / lo));
+  if (spec_.drawBy == SizeBasis::Number) return lo * portable::exp(v * portable::log(hi / lo));
   const double a = 1 / cube(lo), b = 1 / cube(hi);
-  return std::clamp(std::cbrt(1 / (a - v * (a - b))), lo, hi);
+  return std::clamp(portable::cbrt(1 / (a - v * (a - b))), lo, hi);
 }
 
 std::vector<double> SampleGenerator::drawDiameters(std::size_t n, const RandomStream& rng) const {
@@ -162,11 +163,11 @@ Sample SampleGenerator::generate(const RandomStream& radii, const RandomStream& 
   std::vector<double> r(drawn.size());
   if (spec_.policy == CellPolicy::FixedCellAndCount) {
     // A second pass takes out the rounding of the first cube root, so Σ V matches to round-off.
-    double scale = std::cbrt(targetSolid / totalVolumeOfDiameters(drawn));
+    double scale = portable::cbrt(targetSolid / totalVolumeOfDiameters(drawn));
     std::vector<double> scaled(drawn.size());
     for (int pass = 0; pass < 2; ++pass) {
       for (std::size_t k = 0; k < drawn.size(); ++k) scaled[k] = scale * drawn[k];
-      if (pass == 0) scale *= std::cbrt(targetSolid / totalVolumeOfDiameters(scaled));
+      if (pass == 0) scale *= portable::cbrt(targetSolid / totalVolumeOfDiameters(scaled));
     }
     s.scaleFactor = scale;
     for (std::size_t k = 0; k < drawn.size(); ++k) r[k] = scaled[k] / 2;
@@ -176,7 +177,7 @@ Sample SampleGenerator::generate(const RandomStream& radii, const RandomStream& 
 
   double solid = 0;
   for (const double x : r) solid += sphereVolume(x);
-  const double edge = std::cbrt(solid / spec_.cloudSolidFraction);
+  const double edge = portable::cbrt(solid / spec_.cloudSolidFraction);
   const double rMax = *std::max_element(r.begin(), r.end());
   const std::size_t n = r.size();
   const auto context = [&] {

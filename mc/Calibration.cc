@@ -17,6 +17,7 @@
 #include "GaussNewtonCalibration.h"
 #include "Log.h"
 #include "NumberText.h"
+#include "PortableMath.h"
 #include "SimplexCalibration.h"
 #include "Store.h"
 #include "TestOutcome.h"
@@ -83,7 +84,7 @@ PointResult pointResult(const CampaignSpec& spec, const std::vector<RealizationR
       const TestNu n = testNu(rec, spec.test.nuCriterion);
       if (n.outcome == TestOutcome::Failed || n.outcome == TestOutcome::Pending) continue;
       if (!(n.cycles > 0)) continue;
-      logSum += std::log(n.cycles);
+      logSum += portable::log(n.cycles);
       csrSum += rec.result.csr;
       ++used;
       liquefied += n.liquefied();
@@ -96,7 +97,7 @@ PointResult pointResult(const CampaignSpec& spec, const std::vector<RealizationR
     } else {
       // One censored seed makes the point's N_U a lower bound: the campaign's censored policy decides.
       r.outcome = liquefied == used ? TestOutcome::Liquefied : TestOutcome::Censored;
-      r.cycles = std::exp(logSum / used);
+      r.cycles = portable::exp(logSum / used);
       r.csr = csrSum / used;
     }
     p.targets.push_back(r);

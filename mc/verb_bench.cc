@@ -14,6 +14,7 @@
 #include "Error.h"
 #include "IsotropicCompression.h"
 #include "PackingText.h"
+#include "PortableMath.h"
 #include "RandomPacking.h"
 #include "Verbs.h"
 
@@ -57,10 +58,10 @@ Engine preparePacking(const BenchOptions& o, double& setupSeconds) {
   std::vector<double> radii(static_cast<std::size_t>(o.particles));
   double solid = 0;
   for (double& r : radii) {
-    r = 0.5 * 1e-4 * std::pow(3.0, rng.uniform());
+    r = 0.5 * 1e-4 * portable::exp(rng.uniform() * portable::log(3.0));
     solid += 4.0 / 3.0 * M_PI * r * r * r;
   }
-  const PeriodicCell cell = PeriodicCell::cube(std::cbrt(solid / 0.30));
+  const PeriodicCell cell = PeriodicCell::cube(portable::cbrt(solid / 0.30));
   const Cloud cloud = placeRandomCloud(radii, cell, rng);
 
   EngineSettings settings;
@@ -173,7 +174,7 @@ int runDemBench(const BenchOptions& o) {
   const double cpu0 = processCpuSeconds();
   for (long k = 0; k < o.steps; ++k) {
     const double t = engine.time();
-    const double rate = csa * (std::sin(omega * (t + dt)) - std::sin(omega * t)) / dt;  // ε̇_zz, compression +
+    const double rate = csa * (portable::sin(omega * (t + dt)) - portable::sin(omega * t)) / dt;  // ε̇_zz, compression +
     Mat3 l = Mat3::Zero();
     l(2, 2) = -rate;
     l(0, 0) = l(1, 1) = 0.5 * rate;

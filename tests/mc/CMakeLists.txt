@@ -76,6 +76,15 @@ add_test(NAME test_mc_triaxial_unreachable_e0
 set_tests_properties(test_mc_triaxial_unreachable_e0 PROPERTIES LABELS unit
                      PASS_REGULAR_EXPRESSION "e0 = 0.45 is out of reach: e = 0\\.[0-9]+ at zero friction.*rc=1")
 
+# The same bits whichever libm variant glibc picks for the CPU (core/PortableMath.h): a sample and the
+# bench, with and without glibc's FMA and AVX2 variants masked. Skipped where the mask changes nothing.
+add_executable(libm_probe libm_probe.cc)
+target_link_libraries(libm_probe PRIVATE sgf_options)
+add_test(NAME test_mc_same_bits_with_every_libm_variant
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/libm_variants_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:libm_probe>)
+set_tests_properties(test_mc_same_bits_with_every_libm_variant PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The README's main job end to end on the real DEM (about 3 minutes on 2 cores).
 add_test(NAME test_example_quick_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_quick_test.sh $<TARGET_FILE:sgf-mc> ${PROJECT_SOURCE_DIR}
