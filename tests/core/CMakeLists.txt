@@ -9,6 +9,7 @@ sgf_unit_test(test_core_sample_generator SOURCES test_sample_generator.cc LIBS s
 sgf_unit_test(test_core_stability SOURCES test_stability.cc LIBS sgf_core LABELS stability)
 sgf_unit_test(test_core_partition SOURCES test_partition.cc LIBS sgf_core LABELS unit)
 sgf_unit_test(test_core_contact_batch SOURCES test_contact_batch.cc LIBS sgf_core LABELS unit)
+sgf_unit_test(test_core_integrator_clones SOURCES test_integrator_clones.cc LIBS sgf_core LABELS unit)
 sgf_unit_test(test_core_portable_math SOURCES test_portable_math.cc LIBS sgf_core LABELS unit)
 
 # The engine imports no libm function whose bits depend on the CPU or the glibc release (PortableMath.h).
