@@ -1,8 +1,8 @@
 #!/bin/bash
 # The same binary gives the same bits whichever variant of libm glibc picks for the CPU (core/README.md §6):
-# one sample of the built-in example (generation, consolidation, two cyclic tests) and the engine's bench
-# run twice, once as this CPU would and once with glibc's FMA and AVX2 variants masked, as on a CPU without
-# them. Skipped where masking changes nothing (libm_probe sees the same bits), e.g. outside glibc or x86.
+# one sample of the built-in example (generation, consolidation, two cyclic tests), the engine's bench and
+# a bench cut into METIS parts, each run twice: once as this CPU would, once with glibc's FMA and AVX2
+# variants masked, as on a CPU without them. Skipped where masking changes nothing (libm_probe sees the same bits), e.g. outside glibc or x86.
 # Usage: libm_variants_test.sh SGF_MC SOURCE_DIR LIBM_PROBE
 set -euo pipefail
 sgf=$1 src=$2 probe=$3
@@ -31,14 +31,17 @@ for run in native masked; do
   [ "$run" = masked ] && tunables=$mask
   GLIBC_TUNABLES=$tunables "$sgf" triaxial "$src/jobs/examples/quick.yaml" --cov-index 1 --json --quiet | strip > "$work/triaxial-$run.json"
   GLIBC_TUNABLES=$tunables "$sgf" bench dem --particles 400 --steps 1500 --json --quiet | strip > "$work/bench-$run.json"
+  # METIS (large scenes only) calls libm's log and pow for its balance tolerances: 3 parts of 3200.
+  GLIBC_TUNABLES=$tunables "$sgf" bench dem --particles 400 --tile 2 --parts 3 --steps 300 --json --quiet |
+    strip > "$work/parts-$run.json"
 done
 status=0
-for what in triaxial bench; do
+for what in triaxial bench parts; do
   if ! diff -q "$work/$what-native.json" "$work/$what-masked.json" >/dev/null; then
     echo "FAIL: sgf-mc $what differs with glibc's variants masked:"
     diff "$work/$what-native.json" "$work/$what-masked.json" | head -20
     status=1
   fi
 done
-[ $status = 0 ] && echo "OK: triaxial and bench give the same bits with and without $mask"
+[ $status = 0 ] && echo "OK: triaxial, bench and a partitioned bench give the same bits with and without $mask"
 exit $status
