@@ -1,6 +1,7 @@
 #include "PeriodicCell.h"
 
 #include <cmath>
+#include <limits>
 
 #include "Error.h"
 #include "PortableMath.h"
@@ -30,6 +31,7 @@ Mat3 matrixExponential(const Mat3& a) {
     return e;
   }
   const double norm = a.cwiseAbs().rowwise().sum().maxCoeff();
+  if (!std::isfinite(norm)) return Mat3::Constant(std::numeric_limits<double>::quiet_NaN());  // NaN in, NaN out
   int squarings = 0;
   double scale = 1;  // 2^squarings ≥ norm/0.5, counted exactly rather than through libm's log2
   for (double n = norm; n > 0.5; n *= 0.5) {

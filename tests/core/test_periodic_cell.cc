@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -83,6 +84,21 @@ TEST(PeriodicCell, MatrixExponentialOfAGeneralMatrix) {
   EXPECT_LT((matrixExponential(a) * matrixExponential(-a) - Mat3::Identity()).norm(), 1e-14);
   EXPECT_NEAR(matrixExponential(a).determinant(), std::exp(a.trace()), 1e-14);
   EXPECT_LT((matrixExponential(5 * a) - matrixExponential(a) * matrixExponential(4 * a)).norm(), 1e-12);
+}
+
+TEST(PeriodicCell, MatrixExponentialOfANonFiniteGradientIsNaNNotAHang) {
+  Mat3 a = Mat3::Zero();
+  a(0, 1) = std::numeric_limits<double>::infinity();  // not diagonal: the scaling-and-squaring branch
+  EXPECT_TRUE(matrixExponential(a).array().isNaN().all());
+  a(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(matrixExponential(a).array().isNaN().any());
+  // Scaling by exact powers of two: a norm of 2^10·0.5 takes 10 squarings and gives e^{A} to round-off.
+  Mat3 b = Mat3::Zero();
+  b(0, 1) = 512;
+  b(1, 0) = -512;  // a rotation by 512 rad
+  const Mat3 r = matrixExponential(b);
+  EXPECT_NEAR(r(0, 0), std::cos(512.0), 1e-9);
+  EXPECT_NEAR(r(0, 1), std::sin(512.0), 1e-9);
 }
 
 // Every overlapping pair, by brute force over all pairs and images.
