@@ -58,8 +58,7 @@ std::vector<double> GaussNewtonCalibration::toPhysical(const std::vector<double>
   for (std::size_t i = 0; i < v.size(); ++i) {
     const CalibrationParameter& p = ps[i];
     const double t = std::clamp(z.at(i), 0.0, 1.0);
-    const double x = p.logScale ? portable::exp(portable::log(p.lo) + t * (portable::log(p.hi) - portable::log(p.lo))) : p.lo + t * (p.hi - p.lo);
-    v[i] = std::clamp(x, p.lo, p.hi);
+    v[i] = p.valueAt(t);
   }
   return v;
 }
@@ -68,9 +67,7 @@ std::vector<double> GaussNewtonCalibration::toNormalised(const std::vector<doubl
   const auto& ps = base_.parameters();
   std::vector<double> z(ps.size());
   for (std::size_t i = 0; i < z.size(); ++i) {
-    const CalibrationParameter& p = ps[i];
-    const double v = values.at(i);
-    z[i] = p.logScale ? (portable::log(v) - portable::log(p.lo)) / (portable::log(p.hi) - portable::log(p.lo)) : (v - p.lo) / (p.hi - p.lo);
+    z[i] = ps[i].unitOf(values.at(i));
   }
   return z;
 }

@@ -32,10 +32,6 @@ double logistic(double u) {
 
 double logit(double t) { return portable::log(t / (1 - t)); }
 
-// Normalised position t ∈ [0, 1] of a physical value in its (linear or logarithmic) range.
-double normalised(const CalibrationParameter& p, double v) {
-  return p.logScale ? (portable::log(v) - portable::log(p.lo)) / (portable::log(p.hi) - portable::log(p.lo)) : (v - p.lo) / (p.hi - p.lo);
-}
 
 struct GslHandlerOff {  // GSL reports errors by return code here, never by abort()
   gsl_error_handler_t* old = gsl_set_error_handler_off();
@@ -110,6 +106,17 @@ double trampoline(const gsl_vector* x, void* raw) {
 
 }  // namespace
 
+double CalibrationParameter::unitOf(double value) const {
+  if (!logScale) return (value - lo) / (hi - lo);
+  return (portable::log(value) - portable::log(lo)) / (portable::log(hi) - portable::log(lo));
+}
+
+double CalibrationParameter::valueAt(double t) const {
+  const double x = logScale ? portable::exp(portable::log(lo) + t * (portable::log(hi) - portable::log(lo)))
+                            : lo + t * (hi - lo);
+  return std::clamp(x, lo, hi);
+}
+
 void selectBest(CalibrationResult& out) {
   out.best = -1;
   for (const CalibrationEvaluation& e : out.history)
@@ -163,7 +170,7 @@ SimplexCalibration::SimplexCalibration(std::vector<CalibrationParameter> paramet
   // u0 from the start; each initial step goes s of the normalised range inwards (up, unless that leaves
   // the range).
   for (const CalibrationParameter& p : parameters_) {
-    const double t0 = normalised(p, p.start);
+    const double t0 = p.unitOf(p.start);
     const double s = settings_.initialStep;
     const double t1 = t0 + s < 1 ? t0 + s : t0 - s > 0 ? t0 - s : (t0 < 0.5 ? (t0 + 1) / 2 : t0 / 2);
     start_.push_back(logit(t0));
@@ -180,15 +187,14 @@ std::vector<double> SimplexCalibration::toPhysical(const std::vector<double>& u)
       v[i] = t <= 0 ? p.lo : p.hi;
       continue;
     }
-    const double x = p.logScale ? portable::exp(portable::log(p.lo) + t * (portable::log(p.hi) - portable::log(p.lo))) : p.lo + t * (p.hi - p.lo);
-    v[i] = std::clamp(x, p.lo, p.hi);
+    v[i] = p.valueAt(t);
   }
   return v;
 }
 
 std::vector<double> SimplexCalibration::toTransformed(const std::vector<double>& values) const {
   std::vector<double> u(parameters_.size());
-  for (std::size_t i = 0; i < u.size(); ++i) u[i] = logit(normalised(parameters_[i], values.at(i)));
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = logit(parameters_[i].unitOf(values.at(i)));
   return u;
 }
 

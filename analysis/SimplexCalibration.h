@@ -29,6 +29,11 @@ struct CalibrationParameter {
   double lo = 0, hi = 1;  // bounds of the physical value (its own unit); lo < hi, and lo > 0 when logScale
   double start = 0.5;     // starting value, strictly inside (lo, hi)
   bool logScale = false;  // bound transform on ln(value) (stiffness spanning a factor of several)
+
+  /// Position t ∈ [0, 1] of a value in the (linear or logarithmic) range, and the value at t, clamped
+  /// to [lo, hi]; through core/PortableMath.h, so a point's law is the same on every CPU.
+  double unitOf(double value) const;
+  double valueAt(double t) const;
 };
 
 struct CalibrationTarget {

@@ -2,7 +2,8 @@
 # The same binary gives the same bits whichever variant of libm glibc picks for the CPU (core/README.md §6):
 # one sample of the built-in example (generation, consolidation, two cyclic tests), the engine's bench and
 # a bench cut into METIS parts, each run twice: once as this CPU would, once with glibc's FMA and AVX2
-# variants masked, as on a CPU without them. Skipped where masking changes nothing (libm_probe sees the same bits), e.g. outside glibc or x86.
+# variants masked, as on a CPU without them. Skipped where masking changes nothing (libm_probe sees the
+# same bits), e.g. outside glibc or x86.
 # Usage: libm_variants_test.sh SGF_MC SOURCE_DIR LIBM_PROBE
 set -euo pipefail
 sgf=$1 src=$2 probe=$3
@@ -29,8 +30,10 @@ trap 'rm -rf "$work"' EXIT
 for run in native masked; do
   tunables=""
   [ "$run" = masked ] && tunables=$mask
-  GLIBC_TUNABLES=$tunables "$sgf" triaxial "$src/jobs/examples/quick.yaml" --cov-index 1 --json --quiet | strip > "$work/triaxial-$run.json"
-  GLIBC_TUNABLES=$tunables "$sgf" bench dem --particles 400 --steps 1500 --json --quiet | strip > "$work/bench-$run.json"
+  GLIBC_TUNABLES=$tunables "$sgf" triaxial "$src/jobs/examples/quick.yaml" --cov-index 1 --json --quiet |
+    strip > "$work/triaxial-$run.json"
+  GLIBC_TUNABLES=$tunables "$sgf" bench dem --particles 400 --steps 1500 --json --quiet |
+    strip > "$work/bench-$run.json"
   # METIS (large scenes only) calls libm's log and pow for its balance tolerances: 3 parts of 3200.
   GLIBC_TUNABLES=$tunables "$sgf" bench dem --particles 400 --tile 2 --parts 3 --steps 300 --json --quiet |
     strip > "$work/parts-$run.json"
